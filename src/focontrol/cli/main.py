@@ -1,56 +1,47 @@
 """The ``focontrol`` command (DESIGN §1, cli/).
 
-``focontrol demo`` runs the paper's PID^k backlash experiment (the paper
-§5.5; :mod:`focontrol.cases.paper_pidk`), prints the metrics table and
-writes the figures and a report to the output folder. The CLI may print;
-library code never does.
+One sub-command per job over the public API: ``analyze``, ``bode``,
+``nyquist``, ``nichols``, ``step``, ``impulse``, ``approx``, ``discretize``,
+``codegen``, ``tune``, ``identify``, ``sweep``, ``app`` and ``demo`` (the
+paper's PID^k backlash experiment, §5.5). The CLI parses, calls the library
+and formats; it holds no numerics, and it may print (library code never
+does).
+
+Adding a sub-command: write ``focontrol/cli/<module>.py`` with
+``add_parser(subparsers)``, which adds one (or more) parsers with
+``subparsers.add_parser`` (or :func:`focontrol.cli._args.add_command`) and
+sets ``func`` with ``parser.set_defaults(func=run)``, ``run(args) -> int``
+returning the exit status; then list the module in :data:`COMMAND_MODULES`.
+A module that does not exist yet is skipped; one that fails to import
+(a missing extra) leaves a command that says why. Errors: raise
+:class:`focontrol.cli._io.CLIError`, ``ValueError`` or ``TypeError`` for bad
+input (one line on stderr, exit status 2; ``--debug`` shows the traceback).
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
+import warnings
 from collections.abc import Sequence
+from typing import Any
 
-__all__ = ["build_parser", "main"]
+from ._args import add_common_options
+from ._io import CLIError
 
+__all__ = ["COMMAND_MODULES", "build_parser", "main"]
 
-def _number(text: str) -> float:
-    try:
-        return float(text)
-    except ValueError as exc:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from exc
+_EPILOG = """\
+MODEL is a model string such as "1/(0.8s^2.2+0.5s^0.9+1)" or "exp(-0.5s)/(s^0.5+1)",
+the path of a JSON file from FOTF.to_dict() / FOSS.to_dict(), or - for that JSON on stdin.
 
-
-def _positive_float(text: str) -> float:
-    v = _number(text)
-    if not v > 0:
-        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
-    return v
-
-
-def _nonneg_float(text: str) -> float:
-    v = _number(text)
-    if not v >= 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
-    return v
-
-
-def _order(text: str) -> float:
-    v = _number(text)
-    if not 0.0 < v <= 1.0:
-        raise argparse.ArgumentTypeError(f"orders must be in (0, 1], got {text}")
-    return v
-
-
-def _memory(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError as exc:
-        raise argparse.ArgumentTypeError(f"expected an integer L/T, got {text!r}") from exc
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"memory L/T must be >= 1 sample, got {text}")
-    return v
+examples:
+  focontrol analyze "1/(0.8s^2.2+0.5s^0.9+1)"
+  focontrol bode "1/(s^0.5+1)" --out bode.png
+  focontrol tune fmigo "exp(-s)/(s+1)^3" --ms 1.4 --json
+  focontrol COMMAND --help      # options and an example for each command
+"""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -59,84 +50,90 @@ def build_parser() -> argparse.ArgumentParser:
     Returns
     -------
     argparse.ArgumentParser
-        Parser with the ``demo`` sub-command.
+        Parser with one sub-command per module of :data:`COMMAND_MODULES`.
 
     References
     ----------
-    The paper §5.5 (experiment settings).
+    The paper §5.5 (``demo``); Book Chapters 2, 12-13 (the other commands).
     """
     parser = argparse.ArgumentParser(
         prog="focontrol",
         description="focontrol: fractional-order systems and control.",
+        epilog=_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    sub = parser.add_subparsers(dest="command", required=True)
-    demo = sub.add_parser(
-        "demo",
-        help="run the paper's PID^k backlash experiment and write a report",
-        description=(
-            "Simulate the set-point-I PID^k speed control of the paper's three-inertia "
-            "torsional plant with gear backlash (T = 1 ms, STS realization of D^k with "
-            "memory L/T), print the metrics table and write figures and "
-            "paper_pidk_backlash.md to the output folder."
-        ),
-    )
-    demo.add_argument(
-        "--orders",
-        type=_order,
-        nargs="+",
-        default=[0.2, 0.4, 0.6, 0.8],
-        metavar="K",
-        help="fractional D orders k in (0, 1] (default: 0.2 0.4 0.6 0.8)",
-    )
-    demo.add_argument(
-        "--memory",
-        type=_memory,
-        nargs="+",
-        default=[5, 100],
-        metavar="L/T",
-        help="STS memory lengths in samples (default: 5 100)",
-    )
-    demo.add_argument(
-        "--dt", type=_positive_float, default=1e-3, help="sampling time T in s (default 0.001)"
-    )
-    demo.add_argument(
-        "--damping",
-        type=_nonneg_float,
-        default=None,
-        help="gear-mesh damping c_g in N m s/rad (default 0.5; 0 = the paper's undamped mesh)",
-    )
-    demo.add_argument(
-        "--load-torque",
-        type=float,
-        default=0.0,
-        help="load torque step in N m (default 0)",
-    )
-    demo.add_argument(
-        "--load-time", type=_nonneg_float, default=0.5, help="time of the load step in s"
-    )
-    demo.add_argument(
-        "--duration", type=_positive_float, default=1.0, help="simulated time per run in s"
-    )
-    demo.add_argument(
-        "--omega-ref", type=float, default=10.0, help="speed step in rad/s (default 10)"
-    )
-    demo.add_argument(
-        "--encoder-ppr",
-        type=int,
-        default=8000,
-        help="encoder pulses/rev of the speed sensor; 0 = ideal sensor (default 8000)",
-    )
-    demo.add_argument(
-        "--delay", type=int, default=0, help="computation delay in samples (default 0)"
-    )
-    demo.add_argument(
-        "--no-sensitivity",
-        action="store_true",
-        help="skip the sensitivity scenarios (paper model, load, delay, ideal sensor)",
-    )
-    demo.add_argument("--no-figures", action="store_true", help="do not draw figures (report only)")
-    demo.add_argument("--out", default="out", help="output folder (default: out)", metavar="DIR")
+    add_common_options(parser, top=True)
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name in COMMAND_MODULES:
+        _register(sub, name)
     return parser
+
+
+#: modules of focontrol.cli whose ``add_parser(subparsers)`` adds the commands
+COMMAND_MODULES: tuple[str, ...] = (
+    "analyze",
+    "plots",
+    "approx_cmd",
+    "codegen_cmd",
+    "tune_cmd",
+    "identify_cmd",
+    "sweep_cmd",
+    "app_cmd",
+    "demo_cmd",
+)
+
+#: command name of each module whose import can fail on a missing extra
+_OPTIONAL_COMMANDS = {"sweep_cmd": "sweep", "app_cmd": "app"}
+
+
+def _register(sub: Any, module: str) -> None:
+    qualified = f"{__package__}.{module}"
+    before = set(sub.choices)
+    try:
+        mod = importlib.import_module(qualified)
+    except ModuleNotFoundError as exc:
+        if exc.name == qualified:
+            return  # not written yet
+        if module not in _OPTIONAL_COMMANDS:
+            raise
+        _unavailable(sub, _OPTIONAL_COMMANDS[module], exc)
+        return
+    except ImportError as exc:
+        if module not in _OPTIONAL_COMMANDS:
+            raise
+        _unavailable(sub, _OPTIONAL_COMMANDS[module], exc)
+        return
+    mod.add_parser(sub)
+    for name in set(sub.choices) - before:
+        add_common_options(sub.choices[name])
+
+
+def _unavailable(sub: Any, name: str, exc: ImportError) -> None:
+    why = f"{name} is not available: {exc}"
+
+    def run(args: argparse.Namespace) -> int:
+        raise CLIError(why)
+
+    p = sub.add_parser(name, help=f"(unavailable: {exc})", add_help=False)
+    p.add_argument("rest", nargs=argparse.REMAINDER)
+    add_common_options(p)
+    p.set_defaults(func=run)
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip() or type(exc).__name__
+    return text.splitlines()[0]
+
+
+def _show_warning(
+    message: Warning | str,
+    category: type[Warning],
+    filename: str,
+    lineno: int,
+    file: Any = None,
+    line: str | None = None,
+) -> None:
+    print(f"focontrol: warning: {_first_line(Warning(str(message)))}", file=sys.stderr)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -150,28 +147,46 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status (0 on success, 2 on bad arguments).
+        Exit status: 0 on success, 2 on bad input (one line on stderr;
+        argparse usage errors exit with 2 as well), 1 on a numerical or
+        unexpected failure; 130 when interrupted.
 
     References
     ----------
-    The paper §5.5.
+    python-control 0.10 conventions for the results printed.
     """
     parser = build_parser()
     args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
-    if args.command == "demo":
-        from .demo import run_demo
-
-        if args.delay < 0:
-            parser.error(f"--delay must be >= 0 samples, got {args.delay}")
-        if args.encoder_ppr < 0:
-            parser.error(f"--encoder-ppr must be >= 0, got {args.encoder_ppr}")
-        if args.duration < 20 * args.dt:
-            parser.error(f"--duration must be >= 20 dt, got {args.duration}")
+    prog = f"focontrol {args.command}"
+    func = getattr(args, "func", None)
+    if func is None:  # pragma: no cover - every registered parser sets func
+        parser.error(f"command {args.command!r} has no handler")
+    with warnings.catch_warnings():
+        if not args.debug:
+            warnings.simplefilter("default")
+            warnings.showwarning = _show_warning
         try:
-            return run_demo(args)
-        except ValueError as exc:
-            parser.error(str(exc))
-    return 2  # pragma: no cover - argparse enforces a sub-command
+            return int(func(args) or 0)
+        except KeyboardInterrupt:
+            print(f"{prog}: interrupted", file=sys.stderr)
+            return 130
+        except Exception as exc:
+            if args.debug:
+                raise
+            return _report(prog, exc)
+
+
+def _report(prog: str, exc: Exception) -> int:
+    from .._errors import NumericalError
+
+    if isinstance(exc, (CLIError, ValueError, TypeError, ImportError, OSError)):
+        status, kind = 2, "error"
+    elif isinstance(exc, NumericalError):
+        status, kind = 1, "numerical failure"
+    else:
+        status, kind = 1, f"internal error ({type(exc).__name__}; --debug shows the traceback)"
+    print(f"{prog}: {kind}: {_first_line(exc)}", file=sys.stderr)
+    return status
 
 
 if __name__ == "__main__":  # pragma: no cover
