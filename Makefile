@@ -6,7 +6,7 @@ PY     := $(VENV)/bin/python
 STAMP_CORE := $(VENV)/.installed-core
 STAMP_DEV  := $(VENV)/.installed-dev
 
-.PHONY: demo test test-all bench lint typecheck clean
+.PHONY: demo test test-all bench lint typecheck docs clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -32,9 +32,13 @@ test-all: $(STAMP_DEV)
 bench: $(STAMP_DEV)
 	MPLBACKEND=Agg $(PY) benchmarks/run_all.py
 
+docs: $(STAMP_DEV)
+	FOCONTROL_DOCS_GALLERY=full MPLBACKEND=Agg $(VENV)/bin/sphinx-build -W --keep-going -b html docs docs/_build/html
+	@echo "open docs/_build/html/index.html"
+
 lint: $(STAMP_DEV)
 	$(VENV)/bin/ruff check src tests benchmarks examples
 	$(VENV)/bin/mypy --strict src
 
 clean:
-	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache
+	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache docs/_build docs/api docs/auto_examples

@@ -1,4 +1,5 @@
-"""Book §13.3: a nonlinear FO loop with saturation as a python-control block diagram.
+"""Book §13.3: a nonlinear FO loop with saturation as a python-control block diagram
+=================================================================================
 
 Plant D^0.8 y = -y + u (the FOTF 1/(s^0.8 + 1), GL discretization), PI
 controller, actuator saturation |u| <= 1.5, unit step reference. The block

@@ -1,4 +1,5 @@
-"""Book Chapter 5: F-MIGO PI^lambda tuning vs ZN, AMIGO and MIGO; figures in out/.
+"""Book Chapter 5: F-MIGO PI^lambda tuning vs ZN, AMIGO and MIGO
+=============================================================
 
 Reproduces the comparison of Tables 5.1-5.3 on the exact frequency response:
 the MIGO validation (alpha = 1, Table 5.1), the FOPDT rule (5.27) against the
@@ -9,6 +10,7 @@ responses of Fig. 5.4. Run ``.venv/bin/python examples/ch05_fmigo.py``.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import matplotlib
@@ -19,7 +21,7 @@ import numpy as np
 
 import focontrol as foc
 
-OUT = Path(__file__).resolve().parent.parent / "out"
+OUT = Path(os.environ.get("FOCONTROL_OUT", "out"))
 
 # Book §5.4.2: processes and their FOPDT models (Table 5.2)
 PLANTS = [

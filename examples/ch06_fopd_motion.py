@@ -1,14 +1,16 @@
-"""Book Chapter 6: PD^mu for motion systems, iso-damping; figures in out/.
+"""Book Chapter 6: PD^mu for motion systems, iso-damping
+=====================================================
 
 Solves the book's two designs exactly (Sections 6.4 and 6.5), prints the
 re-measured specifications, and reproduces Figs. 6.3-6.6: unit steps and
 ramps under +-20 % gain changes with the PD^mu controller, the ITAE-optimal P
-controller K = 1/(2 tau) and the ITAE PI (for the form Kp + Ki/s, spec
-ch04-07 §4 item 28). Run ``.venv/bin/python examples/ch06_fopd_motion.py``.
+controller K = 1/(2 tau) and the ITAE PI (for the form Kp + Ki/s; see
+docs/errata.md, Chapter 6). Run ``.venv/bin/python examples/ch06_fopd_motion.py``.
 """
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import matplotlib
@@ -19,7 +21,7 @@ import numpy as np
 
 import focontrol as foc
 
-OUT = Path(__file__).resolve().parent.parent / "out"
+OUT = Path(os.environ.get("FOCONTROL_OUT", "out"))
 
 
 def itae_pi(tau: float) -> foc.FOTF:

@@ -1,4 +1,5 @@
-"""Book Chapter 7: PI^lambda D^mu from five specifications; figures in out/.
+"""Book Chapter 7: PI^lambda D^mu from five specifications
+=======================================================
 
 Checks that the book's controller (7.7) meets the liquid-level specifications
 (7.6) on the exact response, designs one from a cold start with
@@ -9,6 +10,7 @@ Run ``.venv/bin/python examples/ch07_fopid_specs.py``.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import matplotlib
@@ -19,7 +21,7 @@ import numpy as np
 
 import focontrol as foc
 
-OUT = Path(__file__).resolve().parent.parent / "out"
+OUT = Path(os.environ.get("FOCONTROL_OUT", "out"))
 SPECS = {"wc": 0.008, "pm": 60.0, "noise": (10.0, -20.0), "disturbance": (0.001, -20.0)}
 
 

@@ -1,4 +1,5 @@
-"""Book §13.4: optimal PID and PI^lambda D^mu by simulation; figures in out/.
+"""Book §13.4: optimal PID and PI^lambda D^mu by simulation
+========================================================
 
 Example 21 (G = 1/(s+1)^5): the ISE-optimal PID (checked against the exact
 ISE by Parseval), the finite-time ITAE PID with and without |u| <= 3 for a
@@ -9,6 +10,7 @@ a minute).
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import matplotlib
@@ -19,7 +21,7 @@ import numpy as np
 
 import focontrol as foc
 
-OUT = Path(__file__).resolve().parent.parent / "out"
+OUT = Path(os.environ.get("FOCONTROL_OUT", "out"))
 G = foc.fotf("1/(s+1)^5")
 
 

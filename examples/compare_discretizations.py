@@ -1,4 +1,5 @@
-"""Compare every discretization of s^0.5 at T = 0.01 s (Book §12.2; the paper §5.4).
+"""Compare every discretization of s^0.5 at T = 0.01 s (Book §12.2; the paper §5.4)
+================================================================================
 
 For each method registered in ``focontrol.discretize`` this prints the filter
 kind and order, its stability, the worst magnitude/phase error against
@@ -11,6 +12,7 @@ responses). Run: ``.venv/bin/python examples/compare_discretizations.py``.
 from __future__ import annotations
 
 import math
+import os
 import warnings
 from pathlib import Path
 
@@ -96,7 +98,7 @@ def main() -> None:
     axes[0].legend(fontsize=7, ncol=2)
     axes[0].set_title(f"Discretizations of s^{ALPHA}, T = {DT} s")
     fig.tight_layout()
-    out = Path("out")
+    out = Path(os.environ.get("FOCONTROL_OUT", "out"))
     out.mkdir(exist_ok=True)
     fig.savefig(out / "compare_discretizations.png", dpi=120)
     print(f"wrote {out / 'compare_discretizations.png'}")

@@ -1,4 +1,5 @@
-"""The paper's PID^k backlash experiment (paper §5.5, Figs. 16-19), as a script.
+"""The paper's PID^k backlash experiment (paper §5.5, Figs. 16-19), as a script
+============================================================================
 
 Runs the integer PID and PID^k (k = 0.2..0.8, L/T = 5 and 100) on the
 three-inertia torsional plant with gear backlash, prints the metrics and
@@ -7,6 +8,7 @@ saves a figure. The full experiment with report is ``focontrol demo``.
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -37,4 +39,4 @@ def main(out: Path) -> None:
 
 
 if __name__ == "__main__":
-    main(Path(sys.argv[1]) if len(sys.argv) > 1 else Path("out"))
+    main(Path(sys.argv[1]) if len(sys.argv) > 1 else Path(os.environ.get("FOCONTROL_OUT", "out")))

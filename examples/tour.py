@@ -1,4 +1,5 @@
-"""A short tour of focontrol; writes its figures to out/.
+"""A short tour of focontrol
+=========================
 
 Run with ``.venv/bin/python examples/tour.py`` (``make demo`` runs the main job,
 the paper's PID^k backlash experiment, instead).
@@ -6,6 +7,7 @@ the paper's PID^k backlash experiment, instead).
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import matplotlib
@@ -16,7 +18,7 @@ import numpy as np
 
 import focontrol as foc
 
-OUT = Path(__file__).resolve().parent.parent / "out"
+OUT = Path(os.environ.get("FOCONTROL_OUT", "out"))
 
 
 def main() -> None:

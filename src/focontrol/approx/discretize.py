@@ -174,7 +174,7 @@ def discretize(
     order : int, optional
         "lubich": order p = 1..6 of the generating function (default 2).
     wb, wh : float, optional
-        "oustaloup-*": band edges in rad/s (defaults pi/(2 dt) * 1e-4 and
+        ``"oustaloup-*"``: band edges in rad/s (defaults pi/(2 dt) * 1e-4 and
         pi/(2 dt)).
     L : int, optional
         "irid", "srid": number of response samples fitted (default 200).
@@ -210,7 +210,7 @@ def discretize(
     order p; "sts" alpha in [-1, 1], order 1 (derivative, eqs. (33)–(34))
     and trapezoidal integral (eq. (23)); "tustin-cfe", "al-alaoui-cfe"
     alpha in [-1, 1]; "irid" |alpha| < 1; "srid" alpha in (-1, 0);
-    "oustaloup-*" any alpha. FIR filters flatten below ~1/L rad/s
+    ``"oustaloup-*"`` any alpha. FIR filters flatten below ~1/L rad/s
     (short memory); each method's band where it follows (j omega)^alpha is
     ``method.band(alpha, dt)``. Cost: O(M) for FIR weights, O(N^2) for
     the CFE, O(L N^2) per iteration for the fits.

@@ -220,7 +220,7 @@ def principal_sheet_roots(
     Returns
     -------
     numpy.ndarray of complex
-        All s = |lambda|**(1/q) exp(j (arg lambda + 2 pi k)/q) with
+        All s = |lambda|^(1/q) exp(j (arg lambda + 2 pi k)/q) with
         -pi < arg s <= pi, k integer. arg s = pi (within 1e-9) is the
         negative real axis, where the principal branch of DESIGN §2 is
         still defined (s**1.5 + s**0.5 vanishes at s = -1); it is reported
