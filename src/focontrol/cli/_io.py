@@ -24,6 +24,7 @@ import numpy as np
 __all__ = [
     "CLIError",
     "emit",
+    "format_mapping",
     "jsonable",
     "load_model",
     "model_json",
@@ -141,6 +142,19 @@ def jsonable(x: Any) -> Any:
     if hasattr(x, "to_dict"):
         return jsonable(model_json(x))
     raise TypeError(f"cannot convert {type(x).__name__} to JSON")
+
+
+def format_mapping(d: dict[str, Any]) -> str:
+    """``k=v, ...`` with floats to 6 significant digits (for text output)."""
+
+    def fmt(v: Any) -> str:
+        if isinstance(v, bool):
+            return str(v)
+        if isinstance(v, (float, np.floating)):
+            return f"{float(v):.6g}"
+        return str(v)
+
+    return ", ".join(f"{k}={fmt(v)}" for k, v in d.items())
 
 
 def emit(data: dict[str, Any]) -> None:

@@ -115,7 +115,7 @@ class Progress:
     def stage(self, label: str) -> None:
         """Show ``label`` as the current piece of work (after the bar)."""
         if self._bar is not None:
-            self._bar.set_postfix_str(label, refresh=True)
+            self._bar.set_postfix_str(label, refresh=False)
 
     def close(self) -> None:
         """Remove the bar."""
