@@ -134,3 +134,60 @@ def test_stability_margins_rejects_epsw() -> None:
 def test_stability_margins_rejects_returnall() -> None:
     with pytest.raises(TypeError, match="returnall must be a bool"):
         foc.stability_margins(foc.fotf("1/(s+1)"), returnall="yes")
+
+
+ITEM21 = "(0.1327s^0.58 + 51.7897s^0.01)/(39.8988s^0.65 + 316.9782)*exp(-1.08s)"
+
+
+def _mp_L(text: str, w: mpmath.mpf) -> mpmath.mpc:
+    s = 1j * w
+    num = mpmath.mpf("0.1327") * s ** mpmath.mpf("0.58") + mpmath.mpf("51.7897") * s ** mpmath.mpf(
+        "0.01"
+    )
+    den = mpmath.mpf("39.8988") * s ** mpmath.mpf("0.65") + mpmath.mpf("316.9782")
+    return num / den * mpmath.exp(-mpmath.mpf("1.08") * s)
+
+
+def test_stability_margins_delayed_loop_work_is_bounded(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Issue 10 item 21: a delayed loop whose break frequency is 3.5e4 rad/s.
+
+    The search used to run to 100x that break on a 400k-point linear grid
+    refined 12 times (millions of evaluations, 26-80 s); the gain-bounded
+    window needs a few thousand. Results against mpmath at 30 digits.
+    """
+    L = foc.fotf(ITEM21)
+    calls = [0]
+    orig = foc.FOTF.__call__
+
+    def counting(self: foc.FOTF, s: object) -> object:
+        calls[0] += int(np.size(s))
+        return orig(self, s)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(foc.FOTF, "__call__", counting)
+    gm, pm, sm, wpc, wgc, wms = foc.stability_margins(L)
+    monkeypatch.undo()
+    assert calls[0] < 100_000
+    mpmath.mp.dps = 30
+    try:
+        w = mpmath.findroot(lambda x: mpmath.arg(_mp_L(ITEM21, x)) + mpmath.pi, 2.75)
+        assert wpc == pytest.approx(float(w), rel=1e-12)
+        assert gm == pytest.approx(float(1 / abs(_mp_L(ITEM21, w))), rel=1e-12)
+        d = mpmath.diff(lambda x: abs(1 + _mp_L(ITEM21, x)) ** 2, mpmath.mpf(wms))
+        assert abs(float(d)) < 1e-8
+        assert sm == pytest.approx(float(abs(1 + _mp_L(ITEM21, mpmath.mpf(wms)))), rel=1e-13)
+    finally:
+        mpmath.mp.dps = 15
+    assert pm == math.inf and math.isnan(wgc)  # |L| < 1 everywhere
+    assert 0.85 < sm < 0.86
+
+
+def test_stability_margins_delayed_loop_returnall_window() -> None:
+    """returnall lists every crossover up to 1000/T, one per 2 pi/T period."""
+    L = foc.fotf(ITEM21)
+    gm, _, sm, wpc, _, wms = foc.stability_margins(L, returnall=True)
+    ph = np.angle(L(1j * wpc))
+    np.testing.assert_allclose(np.abs(ph), math.pi, rtol=1e-12)
+    np.testing.assert_allclose(np.diff(wpc), 2 * math.pi / 1.08, rtol=3e-2)
+    assert wpc[-1] > 0.99 * 1000 / 1.08 - 2 * math.pi / 1.08
+    assert np.argmin(np.abs(np.log(gm))) == 0 and np.argmin(sm) == 0
+    assert wms.size == wpc.size

@@ -24,6 +24,7 @@ import numpy as np
 from .._typing import ComplexArray, FloatArray
 from .._validation import check_real
 from ..lti.fotf import FOTF
+from ..lti.fpoly import ORDER_TOL
 from .frequency import (
     _analysis_grid,
     _analysis_range,
@@ -51,17 +52,36 @@ def _derivative_fn(g: FOTF) -> Any:
 
 
 def _crossings(g: FOTF, epsw: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """All phase crossovers, gain crossovers and |1+L| minima (omega > 0)."""
+    """All phase crossovers, gain crossovers and |1+L| minima (omega > epsw)."""
+    lo, hi = _analysis_range(g)
+    if g.delay > 0 and not g.has_loop_delay():
+        return _crossings_io_delay(g, lo, hi, epsw)
+    w180, wc, wstab = _crossings_on(g, lo, hi)
+    return _above(w180, epsw, True), _above(wc, epsw), _above(wstab, epsw)
+
+
+def _above(w: FloatArray, epsw: float, closed: bool = False) -> FloatArray:
+    return w[w >= epsw] if closed else w[w > epsw]
+
+
+def _sampled(g: FOTF, lo: float, hi: float) -> tuple[FloatArray, ComplexArray]:
+    """Dense phase-resolved samples of G(j w) on [lo, hi] (finite, non-zero)."""
+    w = _analysis_grid(g, lo, hi)
+    H = np.asarray(g(1j * w), dtype=complex)
+    w, H = _refine_phase(g, w, H)
+    ok = np.isfinite(H) & (H != 0)
+    return w[ok], H[ok]
+
+
+def _crossings_on(
+    g: FOTF, lo: float, hi: float, gain: bool = True
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Phase crossovers, gain crossovers (if ``gain``) and |1+L| minima on [lo, hi]."""
 
     def G(w: FloatArray) -> ComplexArray:
         return np.asarray(g(1j * w), dtype=complex)
 
-    lo, hi = _analysis_range(g)
-    w = _analysis_grid(g, lo, hi)
-    H = G(w)
-    w, H = _refine_phase(g, w, H)
-    ok = np.isfinite(H) & (H != 0)
-    w, H = w[ok], H[ok]
+    w, H = _sampled(g, lo, hi)
     empty = np.zeros(0)
     if w.size < 2:
         return empty, empty, empty
@@ -80,10 +100,7 @@ def _crossings(g: FOTF, epsw: float) -> tuple[FloatArray, FloatArray, FloatArray
     w180 = _solve_brackets(f_phase, w, idx)
 
     # gain crossovers: log|L| = 0
-    def f_gain(x: FloatArray) -> FloatArray:
-        return np.asarray(np.log(np.abs(G(x))), dtype=float)
-
-    wc = _solve_brackets(f_gain, w, _sign_changes(np.log(np.abs(H))))
+    wc = _gain_crossings(g, w, H) if gain else empty
 
     # stability margin: local minima of |1 + L|, i.e. d|1+L|^2/dw from - to +
     dG = _derivative_fn(g)
@@ -97,11 +114,87 @@ def _crossings(g: FOTF, epsw: float) -> tuple[FloatArray, FloatArray, FloatArray
     fs = np.where(np.isfinite(fs), fs, 0.0)
     sidx = np.flatnonzero((fs[:-1] < 0) & (fs[1:] >= 0))
     wstab = _solve_brackets(f_stab, w, sidx)
-
-    w180 = w180[w180 >= epsw]
-    wc = wc[wc > epsw]
-    wstab = wstab[wstab > epsw]
     return w180, wc, wstab
+
+
+def _gain_crossings(g: FOTF, w: FloatArray, H: ComplexArray) -> FloatArray:
+    """Roots of log|G(j w)| = 0 bracketed by the samples (w, H)."""
+
+    def f_gain(x: FloatArray) -> FloatArray:
+        return np.asarray(np.log(np.abs(np.asarray(g(1j * x), dtype=complex))), dtype=float)
+
+    return _solve_brackets(f_gain, w, _sign_changes(np.log(np.abs(H))))
+
+
+#: Safety factor on the sampled sup of |R(j w)| (the samples resolve the
+#: phase to pi/4 and the log-gain to 1 between neighbours).
+_ENVELOPE_SAFETY = 2.0
+
+
+def _tail_bound(r: FOTF, w: float) -> float:
+    """Rigorous sup of |R(j w')| over w' >= w for a delay-free R (inf if unknown).
+
+    With A the order of den's leading term, |R(j w')| <= sum|b_i| w'^(b_i-A)
+    / (|a_A| - sum_{j != A} |a_j| w'^(a_j-A)); for a proper R both parts are
+    monotone in w', so the bound at w holds for every w' >= w.
+    """
+    N, D = r.num, r.den
+    A = D.degree
+    if N.degree > A + ORDER_TOL:
+        return math.inf
+    lead = np.abs(D.orders - A) <= ORDER_TOL
+    with np.errstate(over="ignore", under="ignore"):
+        den = abs(float(np.sum(D.coeffs[lead]))) - float(
+            np.sum(np.abs(D.coeffs[~lead]) * w ** (D.orders[~lead] - A))
+        )
+        num = float(np.sum(np.abs(N.coeffs) * w ** (N.orders - A)))
+    return num / den if den > 0 else math.inf
+
+
+def _crossings_io_delay(
+    g: FOTF, lo: float, hi: float, epsw: float
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Crossings of L = R exp(-T s) (R delay-free) on a gain-bounded window.
+
+    |L(j w)| = |R(j w)| does not depend on T, so the gain crossovers come
+    from a log grid of R over its whole analysis range. The phase turns by
+    T per rad/s for ever, so phase crossovers and |1+L| minima repeat every
+    ~2 pi/T; they are searched on [lo, w_end], w_end = 1000/T first and
+    multiplied by 4 (up to ``hi``) until the sup E of |L| beyond w_end
+    (sampled sup of |R| times a safety factor, and a rigorous asymptotic
+    bound beyond R's range) proves that no later crossing can be selected:
+    E < 1 (no later gain crossover), the best |log gm| found is below
+    -log E, and the smallest |1+L| minimum found is below 1 - E.
+    """
+    r = FOTF._make(g.num, g.den, 0.0, simplify=False)
+    lo_r, hi_r = _analysis_range(r)
+    hi_r = max(hi_r, hi)
+    wr, Hr = _sampled(r, min(lo, lo_r), hi_r)
+    wc = _gain_crossings(r, wr, Hr) if wr.size >= 2 else np.zeros(0)
+    mag = np.abs(Hr)
+    sup = np.maximum.accumulate(mag[::-1])[::-1] * _ENVELOPE_SAFETY
+    beyond = _tail_bound(r, float(wr[-1])) if wr.size else math.inf
+
+    def envelope(w_end: float) -> float:
+        i = int(np.searchsorted(wr, w_end))
+        return max(float(sup[i]) if i < sup.size else 0.0, beyond)
+
+    T = g.delay
+    w_end = min(hi, max(1000.0 / T, 10.0 * lo))
+    while True:
+        w180, _, wstab = _crossings_on(g, lo, w_end, gain=False)
+        w180, wstab = _above(w180, epsw, True), _above(wstab, epsw)
+        if w_end >= hi:
+            break
+        E = envelope(w_end)
+        if E < 1.0 and w180.size and wstab.size:
+            with np.errstate(divide="ignore"):
+                best_gm = float(np.min(np.abs(np.log(np.abs(g(1j * w180))))))
+            best_sm = float(np.min(np.abs(1.0 + g(1j * wstab))))
+            if best_gm < (-math.log(E) if E > 0 else math.inf) and best_sm < 1.0 - E:
+                break
+        w_end = min(hi, 4.0 * w_end)
+    return w180, _above(wc, epsw), wstab
 
 
 def _solve_brackets(f: Any, w: FloatArray, idx: Any) -> FloatArray:

@@ -118,6 +118,9 @@ def _gk_integrate(f: Any, edges: FloatArray, rtol: float, max_iter: int = 80) ->
 
 def _peaks(g: FOTF, lo: float, hi: float, hints: list[float]) -> tuple[FloatArray, FloatArray]:
     """Refined local maxima (omega, |G|) of |G(j omega)| on [lo, hi]."""
+    if g.delay > 0 and not g.has_loop_delay():
+        # |G| does not depend on an input-output delay: no delay-resolving grid
+        g = FOTF._make(g.num, g.den, 0.0, simplify=False)
     w = _analysis_grid(g, lo, hi, ppd=200, extra=hints)
     H = np.asarray(g(1j * w), dtype=complex)
     m = np.abs(H)
