@@ -257,10 +257,18 @@ def stability_margins(sys: Any, returnall: bool = False, epsw: float = 0.0) -> t
     margin. A phase crossover at omega = 0 is reported when L(0) is finite
     and negative (python-control's convention). Crossovers are searched on
     [w_lo, w_hi], outside which the lowest/highest-order terms dominate by
-    1e6 (capped at 6 decades beyond the outermost break frequency); with a
-    delay T, up to max(1000/T, 100 w_break). Every crossover is refined to
-    ~1e-15 relative by a bracketed solver. Cost O(n_terms N) with N ~ 100
-    points per decade (plus pi/(4T)-spaced points for a delay).
+    1e6 (capped at 6 decades beyond the outermost break frequency). With an
+    input-output delay T the phase turns for ever and the phase crossovers
+    and |1+L| minima repeat every ~2 pi/T: they are listed up to
+    w_end = 1000/T, extended (x4 at a time) until a bound on |L| beyond
+    w_end (the sampled sup of |L|, doubled, and the rigorous asymptotic
+    bound sum|b_i| w^(b_i-A) / (|a_A| - sum|a_j| w^(a_j-A)) beyond the
+    sampled range) proves that no later one can be selected; the gain
+    crossovers, which do not depend on T, are searched over the whole range.
+    Loops with delays inside num/den are searched up to max(1000/T,
+    100 w_break). Every crossover is refined to ~1e-15 relative by a
+    bracketed solver. Cost O(n_terms N) with N ~ 100 points per decade plus
+    pi/(4T)-spaced points up to w_end (about 1300 for w_end = 1000/T).
 
     References
     ----------
