@@ -11,6 +11,9 @@ other subpackage is loaded lazily on first attribute access (scipy's
 module-level ``__getattr__``), so ``import focontrol.special`` stays light:
 add the name to ``_LAZY`` under its subpackage AND to the matching import in
 the ``TYPE_CHECKING`` block (for mypy); ``__all__`` is built from both tables.
+A subpackage that is itself callable (``sweep``: ``foc.sweep(...)`` and
+``foc.sweep.latin_hypercube``) goes in ``_CALLABLE_PACKAGES`` instead: the
+attribute is the package module, whichever way it was first imported.
 """
 
 from __future__ import annotations
@@ -207,6 +210,10 @@ if TYPE_CHECKING:
     )
     from .plot import root_locus_plot
     from .realtime import FOPIDController
+    from .sweep import sweep
+
+#: public subpackages whose module is callable (resolved to the module itself)
+_CALLABLE_PACKAGES: tuple[str, ...] = ("sweep",)
 
 _WHERE = {name: sub for sub, names in _LAZY.items() for name in names}
 
@@ -219,10 +226,12 @@ def _isort_key(name: str) -> tuple[int, str]:
     return (2, name)
 
 
-__all__ = sorted([*_EAGER, *_WHERE, "__version__"], key=_isort_key)
+__all__ = sorted([*_EAGER, *_WHERE, *_CALLABLE_PACKAGES, "__version__"], key=_isort_key)
 
 
 def __getattr__(name: str) -> Any:
+    if name in _CALLABLE_PACKAGES:
+        return importlib.import_module(f".{name}", __name__)
     sub = _WHERE.get(name)
     if sub is None:
         raise AttributeError(f"module 'focontrol' has no attribute {name!r}")
@@ -232,4 +241,4 @@ def __getattr__(name: str) -> Any:
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_WHERE))
+    return sorted(set(globals()) | set(_WHERE) | set(_CALLABLE_PACKAGES))
