@@ -63,10 +63,26 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     add_common_options(parser, top=True)
+    parser.add_argument(
+        "--version", action="version", version=f"focontrol {_version()}",
+        help="show the installed focontrol version and exit",
+    )  # fmt: skip
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name in COMMAND_MODULES:
         _register(sub, name)
     return parser
+
+
+def _version() -> str:
+    """Installed distribution version (the package's ``__version__`` when not installed)."""
+    from importlib import metadata
+
+    try:
+        return metadata.version("focontrol")
+    except metadata.PackageNotFoundError:
+        from .. import __version__
+
+        return __version__
 
 
 #: modules of focontrol.cli whose ``add_parser(subparsers)`` adds the commands
