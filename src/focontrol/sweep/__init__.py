@@ -33,15 +33,25 @@ import types
 from collections.abc import Callable, Mapping
 from typing import Any
 
+from ._fmigo import FmigoFit, fit_fmigo_rule, fmigo_rule_study
 from ._grid import Design, latin_hypercube, monte_carlo
+from ._paper import paper_pidk_study, pidk_ratio_table
+from ._robust import fopid_robustness_study, robustness_summary
 from ._run import sweep
 from ._store import load
 
 __all__ = [
     "Design",
+    "FmigoFit",
+    "fit_fmigo_rule",
+    "fmigo_rule_study",
+    "fopid_robustness_study",
     "latin_hypercube",
     "load",
     "monte_carlo",
+    "paper_pidk_study",
+    "pidk_ratio_table",
+    "robustness_summary",
     "sweep",
 ]
 
