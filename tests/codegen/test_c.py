@@ -184,3 +184,59 @@ def test_to_c_rejects_dtype() -> None:
 def test_to_c_rejects_obj() -> None:
     with pytest.raises(TypeError, match="obj must be a DiscreteFilter or an FOPIDController"):
         to_c(np.ones(3), "f")  # type: ignore[arg-type]
+
+
+_CTL_STATUS_WRAPPER = """
+#include "{name}.h"
+void run({t} const *r, {t} const *m, {t} *u, int *status, unsigned long *count, int n)
+{{
+    {name}_t st;
+    int k;
+    {name}_init(&st);
+    for (k = 0; k < n; ++k) {{
+        u[k] = {name}_update(&st, r[k], m[k]);
+        status[k] = st.status;
+        count[k] = st.rejected_samples;
+    }}
+}}
+"""
+
+
+@needs_gcc
+@pytest.mark.parametrize("dtype", ["double", "float"])
+def test_c_controller_rejects_non_finite_samples(dtype: str, tmp_path: Path) -> None:
+    # issue 10 item 15: NaN/inf samples must not poison the generated controller either
+    kw = {"method": "sts", "memory": 0.05, "u_min": -2.0, "u_max": 2.0}
+    ctl = FOPIDController(0.98, 18.0, -0.003, 0.7, 0.6, 1e-3, **kw)
+    lib = _build(to_c(ctl, "ctl", dtype), _CTL_STATUS_WRAPPER, tmp_path)
+    n = 600
+    r = np.where(np.arange(n) > 20, 1.0, 0.0)
+    m = np.cumsum(RNG.standard_normal(n)) * 1e-2
+    m[[100, 101, 400]] = [np.nan, np.inf, -np.inf]
+    r[250] = np.nan
+    ref = np.array([ctl.update(float(a), float(b)) for a, b in zip(r, m, strict=True)])
+    npt, ct = (np.float64, ctypes.c_double) if dtype == "double" else (np.float32, ctypes.c_float)
+    rr, mm = (np.ascontiguousarray(v, dtype=npt) for v in (r, m))
+    u = np.zeros(n, dtype=npt)
+    status = np.zeros(n, dtype=np.intc)
+    count = np.zeros(n, dtype=np.uint64 if ctypes.sizeof(ctypes.c_ulong) == 8 else np.uint32)
+    lib.run(
+        _ptr(rr, ct), _ptr(mm, ct), _ptr(u, ct), _ptr(status, ctypes.c_int),
+        _ptr(count, ctypes.c_ulong), ctypes.c_int(n),
+    )  # fmt: skip
+    assert np.all(np.isfinite(u))
+    assert u[100] == u[101] == u[99] and u[250] == u[249] and u[400] == u[399]
+    expected = np.zeros(n, dtype=int)
+    expected[[100, 101, 400]] = 2
+    expected[250] = 1
+    np.testing.assert_array_equal(status, expected)
+    assert count[-1] == 4 and count[99] == 0 and count[100] == 1 and count[250] == 3
+    assert ctl.rejected_samples == 4
+    tol = 1e-12 if dtype == "double" else 1e-5
+    np.testing.assert_allclose(u.astype(float), ref, rtol=0, atol=tol * np.max(np.abs(ref)))
+
+
+def test_c_controller_refuses_fast_math() -> None:
+    code = to_c(FOPIDController(1.0, 0.5, 0.1, 0.8, 0.6, 0.01, N=5), "ctl")
+    assert "#include <math.h>" in code.source and "isfinite(y)" in code.source
+    assert "#ifdef __FAST_MATH__" in code.source

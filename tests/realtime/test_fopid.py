@@ -200,3 +200,51 @@ def test_fopid_rejects_options() -> None:
         FOPIDController(1, 1, 1, 0.5, 0.5, 0.01, anti_windup="clamp")
     with pytest.raises(ValueError, match="method must be one of"):
         FOPIDController(1, 1, 1, 0.5, 0.5, 0.01, method="euler")
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+@pytest.mark.parametrize("method", ["sts", "tustin-cfe"])
+def test_non_finite_sample_is_rejected_not_poisoning(bad: float, method: str) -> None:
+    # issue 10 item 15: one NaN measurement used to turn every later output into NaN
+    dt, n = 1e-3, 400
+    kw = {"N": 50} if method == "sts" else {}
+    r = np.where(np.arange(n) > 5, 1.0, 0.0)
+    y = np.cumsum(RNG.standard_normal(n)) * 1e-2
+    bad_at = (120, 121, 300)
+    clean = FOPIDController(0.98, 18.0, -0.003, 0.7, 0.6, dt, method=method, u_max=5.0, **kw)
+    hit = FOPIDController(0.98, 18.0, -0.003, 0.7, 0.6, dt, method=method, u_max=5.0, **kw)
+    ref = [clean.update(float(a), float(b)) for k, (a, b) in enumerate(zip(r, y, strict=True))
+           if k not in bad_at]  # fmt: skip
+    got = []
+    for k in range(n):
+        meas = bad if k in bad_at else float(y[k])
+        got.append(hit.update(float(r[k]), meas))
+        assert hit.last_sample_rejected is (k in bad_at)
+        if k == 120:
+            assert hit.status.startswith("rejected: measurement = ")
+            assert hit.status.endswith(f"output held at {got[119]!r}")
+    out = np.array(got)
+    assert np.all(np.isfinite(out))
+    assert out[120] == out[121] == out[119] and out[300] == out[299]
+    # the bad samples never arrived: the rest equals the clean run bit for bit
+    np.testing.assert_array_equal(np.delete(out, bad_at), ref)
+    assert hit.rejected_samples == 3
+    assert hit.status == "ok"
+
+
+def test_non_finite_setpoint_rejected_and_reset_clears_flags() -> None:
+    ctl = FOPIDController(1.0, 0.5, 0.1, 0.8, 0.6, 0.01, N=20)
+    u0 = ctl.update(1.0, 0.2)
+    assert ctl.update(np.nan, 0.2) == u0
+    assert ctl.status == f"rejected: setpoint = nan; output held at {u0!r}"
+    assert ctl.update(1.0, np.inf) == u0
+    assert ctl.rejected_samples == 2 and ctl.last_sample_rejected
+    ctl.reset(u0=0.7, setpoint=1.0, measurement=0.2)
+    assert ctl.rejected_samples == 0 and not ctl.last_sample_rejected and ctl.status == "ok"
+    assert ctl.update(float("nan"), 0.0) == 0.7  # held output after a bumpless reset is u0
+    ctl.reset()
+    assert ctl.update(1.0, np.nan) == 0.0
+    with pytest.raises(ValueError, match="measurement"):
+        ctl.reset(u0=0.0, measurement=np.nan)
+    with pytest.raises(ValueError, match="u0"):
+        ctl.reset(u0=np.inf)

@@ -7,13 +7,17 @@
 with the fractional operators discretized by :func:`focontrol.discretize`
 (default: the paper's sampling-time-scaling FIR, eqs. (23)–(34)), setpoint
 weights b, c, the derivative optionally on the measurement only, output
-limits with anti-windup and a bumpless reset. The paper's set-point-I
+limits with anti-windup and a bumpless reset. A non-finite sample (NaN or
++-inf setpoint or measurement) is rejected: the state is left untouched,
+the previous output is held and the rejection is flagged, so one bad
+sensor reading cannot poison every later output. The paper's set-point-I
 structure (§5.3: I on the error, P and D^k on the measured speed) is
 ``b=0, c=0`` (or ``derivative_on="measurement"``).
 """
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from .._validation import check_int, check_option, check_real
@@ -79,6 +83,15 @@ class FOPIDController:
         "trapezoidal" or "backward-euler" rule of the integer integrator
         ("split" only): backward Euler for "gl"/"lubich", trapezoidal
         otherwise (the paper's trapezoidal rule).
+    last_sample_rejected : bool
+        True when the last ``update`` got a non-finite setpoint or
+        measurement and held the previous output.
+    rejected_samples : int
+        Number of rejected samples since construction or the last
+        :meth:`reset`.
+    status : str
+        "ok", or what the last ``update`` rejected (e.g.
+        "rejected: measurement = nan; output held at 0.5").
 
     Raises
     ------
@@ -88,6 +101,14 @@ class FOPIDController:
 
     Notes
     -----
+    Sample rejection: ``update`` checks both inputs with ``math.isfinite``
+    before touching any state. A rejected sample leaves the filter
+    histories, the integrator and the anti-windup state as they were and
+    returns the last output (0, or ``u0`` of a bumpless :meth:`reset`,
+    before the first accepted sample); the next finite sample continues as
+    if the bad one had never arrived. The generated C code
+    (:func:`focontrol.codegen.to_c`) does the same.
+
     Each ``update`` costs O(memory) for FIR methods (one dot product per
     fractional filter on preallocated ring buffers) or O(order) for IIR
     methods, and allocates no arrays. The arithmetic is that of
@@ -121,10 +142,14 @@ class FOPIDController:
         "_istream",
         "_kb",
         "_mode_aw",
+        "_n_rejected",
         "_q_prev",
+        "_rejected",
         "_sat",
         "_split",
+        "_status",
         "_trap",
+        "_u_last",
         "d_filter",
         "dt",
         "i_filter",
@@ -216,6 +241,10 @@ class FOPIDController:
         self._aw = 0.0
         self._sat = 0
         self._bias = 0.0
+        self._u_last = 0.0
+        self._rejected = False
+        self._n_rejected = 0
+        self._status = "ok"
 
     def __repr__(self) -> str:
         lim = f", u_min={self.u_min:g}" if self.u_min is not None else ""
@@ -261,6 +290,21 @@ class FOPIDController:
         """Constant output offset set by a bumpless :meth:`reset`."""
         return self._bias
 
+    @property
+    def last_sample_rejected(self) -> bool:
+        """Whether the last ``update`` rejected a non-finite input (output held)."""
+        return self._rejected
+
+    @property
+    def rejected_samples(self) -> int:
+        """Non-finite samples rejected since construction or the last :meth:`reset`."""
+        return self._n_rejected
+
+    @property
+    def status(self) -> str:
+        """ "ok" or a description of the last rejected sample."""
+        return self._status
+
     # ------------------------------------------------------------------ run
     def reset(
         self, u0: float | None = None, setpoint: float = 0.0, measurement: float = 0.0
@@ -280,19 +324,27 @@ class FOPIDController:
         -------
         None
 
+        Raises
+        ------
+        ValueError
+            If ``u0``, ``setpoint`` or ``measurement`` is not finite.
+
         Notes
         -----
-        With ``u0``, the integrator ("split") or an output bias ("direct",
-        or Ki = 0) absorbs the difference, so that the next ``update`` with
-        the same setpoint and measurement returns u0 (within the limits).
+        Also clears the sample-rejection flag and counter; the held output
+        becomes ``u0`` (0 without it). With ``u0``, the integrator
+        ("split") or an output bias ("direct", or Ki = 0) absorbs the
+        difference, so that the next ``update`` with the same setpoint and
+        measurement returns u0 (within the limits).
 
         References
         ----------
         K. J. Åström, T. Hägglund, *Advanced PID Control* (2006), §13.5
         (bumpless transfer).
         """
-        r = float(setpoint)
-        y = float(measurement)
+        r = check_real("setpoint", setpoint)
+        y = check_real("measurement", measurement)
+        u_target = None if u0 is None else check_real("u0", u0)
         e = r - y
         d_in = -y if self._d_meas else self._c * r - y
         self._acc = 0.0
@@ -300,13 +352,16 @@ class FOPIDController:
         self._aw = 0.0
         self._sat = 0
         self._bias = 0.0
+        self._u_last = 0.0 if u_target is None else u_target
+        self._rejected = False
+        self._n_rejected = 0
+        self._status = "ok"
         if self._dstream is not None:
             self._dstream.reset(d_in if u0 is not None else 0.0)
         if self._istream is not None:
             self._istream.reset(e if u0 is not None else 0.0)
-        if u0 is None:
+        if u_target is None:
             return
-        u_target = check_real("u0", u0)
         u_nom = self.Kp * (self._b * r - y)
         if self.d_filter is not None:
             u_nom += self.Kd * self.d_filter.dcgain() * d_in
@@ -333,12 +388,16 @@ class FOPIDController:
         Returns
         -------
         float
-            Control signal u_k, clipped to [u_min, u_max].
+            Control signal u_k, clipped to [u_min, u_max]; the previous
+            output when ``setpoint`` or ``measurement`` is NaN or +-inf
+            (the sample is rejected, see :attr:`last_sample_rejected`).
 
         Notes
         -----
-        O(memory) (FIR methods) or O(order) (IIR methods) floating-point
-        operations; no array allocation.
+        A rejected sample changes no controller state except the rejection
+        flag, counter and :attr:`status`. O(memory) (FIR methods) or
+        O(order) (IIR methods) floating-point operations; no array
+        allocation.
 
         References
         ----------
@@ -346,6 +405,9 @@ class FOPIDController:
         """
         r = setpoint
         y = measurement
+        if not (math.isfinite(r) and math.isfinite(y)):
+            return self._reject(r, y)
+        self._rejected = False
         e = r - y
         u = self.Kp * (self._b * r - y) + self._bias
         ds = self._dstream
@@ -381,7 +443,17 @@ class FOPIDController:
         # sign convention: sat * (direction the integrator input pushes u) > 0 -> freeze
         self._sat = sat if self.Ki > 0 else -sat
         self._aw = us - u
+        self._u_last = us
+        self._status = "ok"
         return us
+
+    def _reject(self, r: float, y: float) -> float:
+        bad = "measurement" if not math.isfinite(y) else "setpoint"
+        self._rejected = True
+        self._n_rejected += 1
+        v = y if bad == "measurement" else r
+        self._status = f"rejected: {bad} = {v!r}; output held at {self._u_last!r}"
+        return self._u_last
 
     @property
     def memory_samples(self) -> int:
