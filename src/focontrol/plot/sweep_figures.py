@@ -67,8 +67,9 @@ def pidk_heatmap(table: Any, *, index: str = "k", columns: str = "memory", ax: A
     for i in range(vals.shape[0]):
         for j in range(vals.shape[1]):
             v = vals[i, j]
+            dark = math.isfinite(logv[i, j]) and abs(logv[i, j]) > 0.6 * span
             ax.text(j, i, "div" if not math.isfinite(v) else f"{v:.3g}", ha="center",
-                    va="center", fontsize=8)  # fmt: skip
+                    va="center", fontsize=8, color="white" if dark else "black")  # fmt: skip
     ax.set_xticks(range(len(tab.columns)), [f"{c:g}" for c in tab.columns])
     ax.set_yticks(range(len(tab.index)), [f"{r:g}" for r in tab.index])
     names = {"k": "order k", "memory": "memory L/T (samples)", "damping": "mesh damping c_g",

@@ -168,7 +168,8 @@ def fit_fmigo_rule(table: Any) -> FmigoFit:
     Raises
     ------
     ValueError
-        If fewer than 5 usable rows remain (5 constants).
+        If the table lacks the columns, or fewer than 5 usable rows remain
+        (5 constants).
     focontrol.NumericalError
         If the least-squares fit does not converge.
 
@@ -187,6 +188,11 @@ def fit_fmigo_rule(table: Any) -> FmigoFit:
 
     from .._errors import NumericalError
 
+    missing = [c for c in ("tau", "kp_norm", "ti_norm") if c not in table.columns]
+    if missing:
+        errors = list(table["error"].dropna()) if "error" in table.columns else []
+        why = f"; first error: {errors[0]}" if errors else ""
+        raise ValueError(f"table must hold F-MIGO tunings; it lacks the columns {missing}{why}")
     ok = np.ones(len(table), dtype=bool)
     if "error" in table.columns:
         ok &= table["error"].isna().to_numpy()
