@@ -149,9 +149,15 @@ EX14 = FOTF([-2, -4], [0.63, 0], [2, 3.8, 2.6, 2.5, 1.5], [3.501, 2.42, 1.798, 1
 
 
 def test_stability_chapter13_example14_exact_orders() -> None:
-    """Ex. 14: q = 0.001 gives lambda-degree 3501 > MAX_LAMBDA_DEGREE: argument principle."""
+    """Ex. 14: orders 3.501, 2.42, ... (no base order within the default denominator
+    bound): principal-sheet poles and the argument principle agree."""
     rep = foc.stability(EX14)
-    assert rep.method == "argument-principle" and rep.stable
+    assert rep.method == "principal-sheet" and rep.stable
+    assert rep.q is None and rep.min_angle_margin is None
+    assert 0 < rep.poles.size <= 4 and np.all(rep.poles.real < 0)
+    np.testing.assert_allclose(EX14.den(rep.poles), 0, atol=1e-12)
+    ap = foc.stability(EX14, method="argument-principle")
+    assert ap.method == "argument-principle" and ap.stable
     assert EX14.is_stable()
 
 

@@ -267,8 +267,13 @@ def test_zeros_principal_sheet() -> None:
 def test_poles_rejects_loop_delay_and_noncommensurate() -> None:
     with pytest.raises(ValueError, match="loop delay"):
         feedback(fotf("exp(-s)/(s+1)")).poles()
+    g = FOTF([1.0], [0.0], [1, 1, 1], [math.sqrt(2), 1, 0])
     with pytest.raises(NumericalError, match="not commensurate"):
-        FOTF([1.0], [0.0], [1, 1, 1], [math.sqrt(2), 1, 0]).poles()
+        g.poles(method="companion")
+    # the principal-sheet route needs no base order: s^sqrt(2) + s + 1 = 0
+    p = g.poles()
+    assert p.size == 2 and p[0] == np.conj(p[1])
+    np.testing.assert_allclose(g.den(p), 0, atol=1e-13)
 
 
 def test_poles_ignore_overall_delay() -> None:

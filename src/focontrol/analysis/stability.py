@@ -40,17 +40,18 @@ import numpy as np
 
 from .._errors import NumericalError
 from .._typing import ComplexArray, FloatArray
-from .._validation import check_option, check_real
+from .._validation import check_int, check_option, check_real
 from ..lti.commensurate import MAX_LAMBDA_DEGREE, commensurate_base, principal_sheet_roots
 from ..lti.foss import FOSS
 from ..lti.fotf import FOTF
 from ..lti.fpoly import ORDER_TOL, FPoly
+from ..lti.sheet_roots import COMPANION_DEGREE, MAX_SHEET_ROOTS
 from .frequency import _coerce_model, _solve_monotone
 
 __all__ = ["StabilityReport", "is_stable", "stability"]
 
 _EPS = float(np.finfo(float).eps)
-_METHODS = ("argument-principle", "auto", "matignon")
+_METHODS = ("argument-principle", "auto", "matignon", "principal-sheet")
 
 
 @dataclass(frozen=True)
@@ -66,7 +67,10 @@ class StabilityReport:
         (s = 0 from a factor s**a, or a pair on the imaginary axis); then
         ``stable`` is False.
     method : str
-        ``"matignon"`` or ``"argument-principle"``.
+        ``"matignon"`` or ``"argument-principle"``; ``"not-defined"`` for a
+        non-causal model (a net factor exp(+T s)), whose stability is not
+        defined: then ``stable`` and ``marginal`` are False, ``n_unstable``
+        is NaN and ``message`` gives the reason.
     q : float or None
         Base order of lambda = s**q (Matignon), None otherwise.
     roots : numpy.ndarray of complex
@@ -416,7 +420,9 @@ def _argument_principle(D: FPoly, what: str) -> StabilityReport:
 
 
 # --------------------------------------------------------------- public API
-def _fotf_report(g: FOTF, method: str, tol: float) -> StabilityReport:
+def _fotf_report(
+    g: FOTF, method: str, tol: float, max_roots: int = MAX_SHEET_ROOTS
+) -> StabilityReport:
     g = g.simplify()
     D = g.den
     what = "the denominator"
@@ -426,7 +432,29 @@ def _fotf_report(g: FOTF, method: str, tol: float) -> StabilityReport:
         q, _ = commensurate_base(D.orders)
         if q is not None:
             deg = round((D.degree - D.min_order) / q)
-    can_matignon = q is not None and deg <= MAX_LAMBDA_DEGREE and not D.has_delays()
+    # s-roots the lambda-roots map to (q > 1 gives up to ceil(q) per lambda-root)
+    n_mapped = deg * max(q, 1.0) if q is not None else math.inf
+    can_matignon = (
+        q is not None and deg <= MAX_LAMBDA_DEGREE and n_mapped <= max_roots and not D.has_delays()
+    )
+    if method == "principal-sheet" and D.has_delays():
+        raise ValueError(
+            "method='principal-sheet' is not applicable: the denominator has loop delays "
+            "(a quasi-polynomial); use method='auto'"
+        )
+    if not D.has_delays() and method in ("auto", "principal-sheet"):
+        small = can_matignon and (D.is_integer_order() or deg <= COMPANION_DEGREE)
+        if method == "principal-sheet" or not small:
+            from ._sheet_stability import sheet_report  # lazy: it imports this module
+
+            fast = sheet_report(D, q, tol, what, max_roots)
+            if fast is not None:
+                return _improper_note(g, fast)
+            if method == "principal-sheet":
+                raise NumericalError(
+                    "stability: the principal-sheet root finder could not certify the "
+                    "poles of the denominator; use method='auto'"
+                )
     if method == "matignon" and not can_matignon:
         reason = (
             "the denominator has loop delays (a quasi-polynomial)"
@@ -434,6 +462,9 @@ def _fotf_report(g: FOTF, method: str, tol: float) -> StabilityReport:
             else "the orders are not commensurate"
             if q is None
             else f"the lambda-degree {deg} exceeds {MAX_LAMBDA_DEGREE}"
+            if deg > MAX_LAMBDA_DEGREE
+            else f"its {deg} lambda-root(s) map to about {n_mapped:.6g} s-roots (q = "
+            f"{q:.6g}), more than max_roots={max_roots} (pass a larger max_roots)"
         )
         raise ValueError(f"method='matignon' is not applicable: {reason}; use method='auto'")
     if method == "argument-principle" or not can_matignon:
@@ -447,6 +478,11 @@ def _fotf_report(g: FOTF, method: str, tol: float) -> StabilityReport:
         lam = np.asarray(np.roots(P) if P.size > 1 else np.zeros(0), dtype=complex)
         n_zero = round(shift / q) if shift > ORDER_TOL else 0
         rep = _matignon(lam, q, n_zero, tol, what, g.den.is_integer_order())
+    return _improper_note(g, rep)
+
+
+def _improper_note(g: FOTF, rep: StabilityReport) -> StabilityReport:
+    """Append the improperness note to a verdict on g."""
     if g.relative_order() < -ORDER_TOL:
         rep = StabilityReport(
             rep.stable,
@@ -477,7 +513,21 @@ def _foss_report(m: FOSS, method: str, tol: float) -> StabilityReport:
     return _matignon(lam, m.alpha, 0, tol, what, integer)
 
 
-def stability(sys: Any, *, method: str = "auto", tol: float = 1e-8) -> StabilityReport:
+def _not_defined(g: FOTF) -> StabilityReport:
+    """Report for a non-causal model: stability is not defined (never "stable")."""
+    from ..lti._causality import noncausal_reason
+
+    empty = np.zeros(0, dtype=complex)
+    msg = (
+        f"not defined: {noncausal_reason(g)}; BIBO stability is a property of causal "
+        "systems. Remove the exp(+T s) factor (e.g. analyse G exp(-T s) instead)"
+    )
+    return StabilityReport(False, False, "not-defined", None, empty, empty, math.nan, None, msg)
+
+
+def stability(
+    sys: Any, *, method: str = "auto", tol: float = 1e-8, max_roots: int = MAX_SHEET_ROOTS
+) -> StabilityReport:
     """BIBO stability of an FO system, with an explanation.
 
     Parameters
@@ -486,13 +536,21 @@ def stability(sys: Any, *, method: str = "auto", tol: float = 1e-8) -> Stability
         System whose poles (roots of the denominator, eigenvalues of A) are
         tested; for a closed loop pass the closed-loop model (e.g.
         ``foc.feedback(K * G)``).
-    method : {"auto", "matignon", "argument-principle"}, default "auto"
-        "auto" uses Matignon's test when the denominator is commensurate,
-        delay-free and of lambda-degree <= ``MAX_LAMBDA_DEGREE``, and the
-        argument principle otherwise.
+    method : {"auto", "matignon", "principal-sheet", "argument-principle"}, default "auto"
+        "auto" uses Matignon's test on the companion matrix when the
+        denominator is delay-free, commensurate and of integer orders or
+        lambda-degree <= 64; the principal-sheet poles for any other
+        delay-free denominator (any real orders; Matignon's test or the
+        argument principle as fallback); the argument principle with loop
+        delays. The route taken is ``StabilityReport.method``.
     tol : float, default 1e-8
-        Angle tolerance (rad, in the lambda-plane) within which a root
-        counts as on the boundary |arg lambda| = q pi/2 (Matignon).
+        Angle tolerance (rad, in the lambda-plane; in the s-plane for
+        non-commensurate orders) within which a root counts as on the
+        boundary |arg lambda| = q pi/2.
+    max_roots : int, default 5000
+        Largest number of principal-sheet poles located; above it (e.g.
+        s**1e5 + 1) the right-half-plane poles are only counted (method
+        "argument-principle", no ``poles``).
 
     Returns
     -------
@@ -515,7 +573,12 @@ def stability(sys: Any, *, method: str = "auto", tol: float = 1e-8) -> Stability
 
     Notes
     -----
-    Matignon: O(d^3) for the lambda-degree d (``numpy.roots``). Argument
+    Matignon: O(d^3) for the lambda-degree d (``numpy.roots``).
+    Principal-sheet: Newton in ln s from the Newton-polygon asymptotics,
+    certified by an argument-principle count
+    (:func:`focontrol.lti.sheet_roots.sheet_roots`), O(n_terms x n_poles),
+    independent of the lambda-degree (milliseconds for the paper's
+    PID^0.99 loop, lambda-degree 600). Argument
     principle: O(n_terms N) with N ~ 60 points per decade plus
     pi/(4 tau_max)-spaced points for delays, refined where the phase
     moves fast; the winding is exact up to floating point (integer
@@ -530,7 +593,8 @@ def stability(sys: Any, *, method: str = "auto", tol: float = 1e-8) -> Stability
     Book §2.3.2.2, eqs. (2.61)-(2.63) (Matignon); Book §2.3.2.3, eqs.
     (2.64)-(2.69) (argument principle on the principal sheet); Book §3.1.1,
     eq. (3.10); Book §13.2.3 (``isstable``) with errata spec/ch13.md §4
-    items 21-22 and spec/ch01-03.md §4 items 1, 24.
+    items 21-22 and spec/ch01-03.md §4 items 1, 24; Delves and Lyness,
+    Math. Comp. 21 (1967) 543-560.
 
     Examples
     --------
@@ -542,10 +606,13 @@ def stability(sys: Any, *, method: str = "auto", tol: float = 1e-8) -> Stability
     """
     method = check_option("method", method, _METHODS)
     tol = check_real("tol", tol, ge=0.0)
+    max_roots = check_int("max_roots", max_roots, ge=1)
     model = _coerce_model(sys)
+    if isinstance(model, FOTF) and not model.is_causal():
+        return _not_defined(model)
     if isinstance(model, FOSS):
         return _foss_report(model, method, tol)
-    return _fotf_report(model, method, tol)
+    return _fotf_report(model, method, tol, max_roots)
 
 
 def is_stable(sys: Any) -> bool:

@@ -98,6 +98,10 @@ class _Plant:
 
 
 def _plant(sys: Any) -> _Plant:
+    if isinstance(sys, str):
+        from ..lti._coerce import as_model
+
+        sys = as_model(sys, "sys")
     if isinstance(sys, FOTF):
         if not sys.is_causal():
             raise ValueError(f"sys must be causal (no exp(+T s) factor), got {sys!r}")

@@ -40,7 +40,7 @@ import numpy as np
 
 from .._errors import NumericalError
 from .._typing import ArrayLike, ComplexArray, FloatArray
-from .._validation import as_float_array, check_int, check_real
+from .._validation import as_float_array, check_int, check_option, check_real
 from .commensurate import (
     MAX_LAMBDA_DEGREE,
     CommensurateForm,
@@ -49,6 +49,7 @@ from .commensurate import (
     principal_sheet_roots,
 )
 from .fpoly import ORDER_TOL, FPoly, _is_real_scalar, _vector
+from .sheet_roots import COMPANION_DEGREE, MAX_SHEET_ROOTS, sheet_roots
 
 if TYPE_CHECKING:
     from .foss import FOSS
@@ -58,6 +59,7 @@ __all__ = ["FOTF", "fotf"]
 _ONE = FPoly._raw(np.ones(1), np.zeros(1), np.zeros(1))
 _PROP_RTOL = 1e-12
 _EPS_F = float(np.finfo(float).eps)
+_ROOT_METHODS = ("auto", "companion", "principal-sheet")
 
 
 def _is_scalar(x: object) -> bool:
@@ -702,8 +704,12 @@ class FOTF:
             "ok",
         )
 
-    def _roots(self, p: FPoly, what: str, max_degree: int) -> ComplexArray:
+    def _roots(
+        self, p: FPoly, what: str, max_degree: int, method: str, max_roots: int
+    ) -> ComplexArray:
         max_degree = check_int("max_degree", max_degree, ge=1)
+        max_roots = check_int("max_roots", max_roots, ge=1)
+        method = check_option("method", method, _ROOT_METHODS)
         if p.has_delays():
             raise ValueError(
                 f"{what}() needs a delay-free {'denominator' if what == 'poles' else 'numerator'}"
@@ -713,32 +719,72 @@ class FOTF:
         if p.is_zero():
             return np.zeros(0, dtype=complex)
         q, msg = commensurate_base(p.orders)
-        if q is None:
-            raise NumericalError(f"{what}(): {msg}; no lambda-polynomial exists")
         shift = p.min_order
-        deg = round((p.degree - shift) / q)
-        if deg > max_degree:
-            raise NumericalError(
-                f"{what}(): lambda-degree {deg} (q={q!r}) exceeds max_degree={max_degree}"
-            )
+        deg = round((p.degree - shift) / q) if q is not None else -1
         integer = p.is_integer_order()
-        lam = np.roots(lambda_polynomial(p, q, shift)) if deg > 0 else np.zeros(0, complex)
-        roots = principal_sheet_roots(lam, q, integer=integer)
-        roots = _polish(p, roots)
-        nzero = principal_sheet_roots(np.zeros(1), q, integer=integer).size if shift > 0 else 0
+        # s-roots the lambda-roots map to (q > 1 gives up to ceil(q) per lambda-root)
+        n_mapped = deg * max(q, 1.0) if q is not None else math.inf
+        if method == "auto":
+            small = q is not None and (integer or deg <= COMPANION_DEGREE)
+            method = "companion" if small and n_mapped <= max_roots else "principal-sheet"
+        roots: ComplexArray | None = None
+        if method == "principal-sheet":
+            try:
+                roots = sheet_roots(p, max_roots=max_roots)
+            except NumericalError as e:
+                if q is None or deg > max_degree:
+                    raise NumericalError(f"{what}(): {e}") from None
+        if roots is None:
+            if q is None:
+                raise NumericalError(
+                    f"{what}(): {msg}; no lambda-polynomial exists (method='principal-sheet' "
+                    "needs none)"
+                )
+            if deg > max_degree:
+                raise NumericalError(
+                    f"{what}(): lambda-degree {deg} (q={q!r}) exceeds max_degree={max_degree} "
+                    "of the companion route; pass a larger max_degree or "
+                    "method='principal-sheet'"
+                )
+            if n_mapped > max_roots:
+                raise NumericalError(
+                    f"{what}(): the {deg} lambda-root(s) (q={q!r}) map to about {n_mapped:.6g} "
+                    f"s-roots, above max_roots={max_roots}; pass a larger max_roots"
+                )
+            lam = np.roots(lambda_polynomial(p, q, shift)) if deg > 0 else np.zeros(0, complex)
+            roots = _polish(p, principal_sheet_roots(lam, q, integer=integer))
         if shift > 0:
-            mult = round(shift / q) if integer else 1
-            roots = np.concatenate([roots, np.zeros(nzero * mult, dtype=complex)])
+            if q is None:
+                nzero = 1
+            else:
+                nzero = principal_sheet_roots(np.zeros(1), q, integer=integer).size
+                nzero *= round(shift / q) if integer else 1
+            roots = np.concatenate([roots, np.zeros(nzero, dtype=complex)])
         idx = np.lexsort((roots.imag, roots.real))
         return np.asarray(roots[idx], dtype=complex)
 
-    def poles(self, max_degree: int = MAX_LAMBDA_DEGREE) -> ComplexArray:
+    def poles(
+        self,
+        max_degree: int = MAX_LAMBDA_DEGREE,
+        *,
+        method: str = "auto",
+        max_roots: int = MAX_SHEET_ROOTS,
+    ) -> ComplexArray:
         """Poles on the principal Riemann sheet.
 
         Parameters
         ----------
         max_degree : int, default 2000
-            Largest lambda-degree accepted (the root finder is O(d^3)).
+            Largest lambda-degree accepted by the companion route (O(d^3)).
+        method : {"auto", "principal-sheet", "companion"}, default "auto"
+            "principal-sheet" finds only the principal-sheet roots, for any
+            real orders (:func:`focontrol.lti.sheet_roots.sheet_roots`);
+            "companion" takes all roots of the lambda-polynomial and maps
+            them. "auto": companion for integer orders and lambda-degree
+            <= 64, principal-sheet otherwise (companion as fallback within
+            ``max_degree``).
+        max_roots : int, default 5000
+            Largest number of principal-sheet roots located.
 
         Returns
         -------
@@ -750,35 +796,52 @@ class FOTF:
         Raises
         ------
         ValueError
-            If the denominator has loop delays (infinitely many roots).
+            If the denominator has loop delays (infinitely many roots), or
+            an option is invalid.
         focontrol.NumericalError
-            If the orders are not commensurate or the lambda-degree exceeds
-            2000.
+            If neither route applies: the principal-sheet count is not met
+            or exceeds ``max_roots`` and the orders are not commensurate
+            within ``max_degree``.
 
         Notes
         -----
-        Roots lambda_i of the lambda-polynomial (``numpy.roots``, O(d^3):
-        about 1 s at d = 200, 10 s at d = 500 and 2 min at d = 2000 on a shared 2-core
-        machine; pass a smaller ``max_degree`` to fail fast) are
-        mapped to s = |lambda|**(1/q) exp(j arg(lambda)/q) on every admissible
-        branch and polished by Newton steps on den(s). Like
+        Principal-sheet route: Newton in ln s from the Newton-polygon
+        asymptotics, certified by an argument-principle count; cost
+        O(n_terms x n_roots), independent of the lambda-degree (a few
+        milliseconds for the paper's PID^0.99 loop, lambda-degree 600),
+        accuracy about 1e-13 relative. Companion route: roots lambda_i of
+        the lambda-polynomial (``numpy.roots``, O(d^3): about 1 s at d = 200
+        and 2 min at d = 2000 on a shared 2-core machine), mapped to
+        s = |lambda|**(1/q) exp(j arg(lambda)/q) on every admissible branch
+        and polished by Newton steps on den(s). Like
         ``control.TransferFunction.poles``, no cancellation with the
         numerator is done.
 
         References
         ----------
         Book §2.3.2.1 (structural roots), §3.1.1 eq. (3.9); errata
-        spec/ch01-03.md §4 items 3, 5.
+        spec/ch01-03.md §4 items 3, 5; Delves and Lyness, Math. Comp. 21
+        (1967) 543-560 (argument principle).
         """
-        return self._roots(self._den, "poles", max_degree)
+        return self._roots(self._den, "poles", max_degree, method, max_roots)
 
-    def zeros(self, max_degree: int = MAX_LAMBDA_DEGREE) -> ComplexArray:
+    def zeros(
+        self,
+        max_degree: int = MAX_LAMBDA_DEGREE,
+        *,
+        method: str = "auto",
+        max_roots: int = MAX_SHEET_ROOTS,
+    ) -> ComplexArray:
         """Zeros on the principal Riemann sheet.
 
         Parameters
         ----------
         max_degree : int, default 2000
-            Largest lambda-degree accepted.
+            Largest lambda-degree accepted by the companion route.
+        method : {"auto", "principal-sheet", "companion"}, default "auto"
+            Root finder, as for :meth:`poles`.
+        max_roots : int, default 5000
+            Largest number of principal-sheet roots located.
 
         Returns
         -------
@@ -800,7 +863,7 @@ class FOTF:
         ----------
         Book §2.3.2.1, §2.3.3.2.
         """
-        return self._roots(self._num, "zeros", max_degree)
+        return self._roots(self._num, "zeros", max_degree, method, max_roots)
 
     def dcgain(self) -> float:
         """Steady-state gain lim_{s -> 0+} G(s).
