@@ -18,6 +18,7 @@ import time
 import traceback
 import uuid
 from collections.abc import Callable, Iterator, Mapping
+from functools import partial
 from typing import Any
 
 from ._grid import RESERVED_COLUMNS, Point, expand, scalar
@@ -29,6 +30,10 @@ __all__ = ["sweep"]
 
 #: futures in flight per worker thread (enough to hide the round trip)
 _IN_FLIGHT_PER_THREAD = 8
+#: target duration of one Dask task: fast points are grouped into chunks
+_TASK_SECONDS = 0.05
+#: most points per task
+_MAX_CHUNK = 256
 
 
 def _accepts(func: Callable[..., Any]) -> tuple[set[str] | None, bool]:
@@ -136,6 +141,22 @@ def _client(scheduler: Any) -> tuple[Any, list[Any]]:
     return client, [client]
 
 
+def run_chunk(
+    func: Callable[..., Any], items: list[tuple[Point, int | None]]
+) -> list[tuple[dict[str, Any] | None, float, str | None]]:
+    """:func:`run_point` over a chunk of points (one Dask task)."""
+    return [run_point(func, params, seed) for params, seed in items]
+
+
+def _chunk_size(results: list[tuple[Any, float, Any]]) -> int:
+    """Points per task so that a task lasts about _TASK_SECONDS (1 for slow points)."""
+    walls = [w for _, w, _ in results if math.isfinite(w)]
+    if not walls:
+        return 1
+    mean = max(sum(walls) / len(walls), 1e-7)
+    return max(1, min(_MAX_CHUNK, int(_TASK_SECONDS / mean)))
+
+
 def _dask(
     func: Callable[..., Any],
     todo: list[tuple[str, Point, int]],
@@ -146,32 +167,38 @@ def _dask(
     threads = max(1, sum(client.nthreads().values()))
     window = max(16, _IN_FLIGHT_PER_THREAD * threads)
     run = uuid.uuid4().hex[:8]
-    pending = iter(todo)
-    meta: dict[str, tuple[str, Point, int]] = {}
+    pos = 0
+    chunk = 1
+    meta: dict[str, list[tuple[str, Point, int]]] = {}
 
-    def submit(item: tuple[str, Point, int]) -> Any:
-        key, params, seed = item
-        fut = client.submit(
-            run_point, func, params, seed if pass_seed else None,
-            key=f"focontrol-sweep-{key}-{run}", pure=False,
-        )  # fmt: skip
-        meta[fut.key] = item
-        return fut
+    def submit(n_tasks: int) -> list[Any]:
+        nonlocal pos
+        groups: list[list[tuple[str, Point, int]]] = []
+        while len(groups) < n_tasks and pos < len(todo):
+            groups.append(todo[pos : pos + chunk])
+            pos += chunk
+        if not groups:
+            return []
+        keys = [f"focontrol-sweep-{g[0][0]}-{len(g)}-{run}" for g in groups]
+        args = [[(p, s if pass_seed else None) for _, p, s in g] for g in groups]
+        futs: list[Any] = client.map(partial(run_chunk, func), args, key=keys, pure=False)
+        for f, g in zip(futs, groups, strict=True):
+            meta[f.key] = g
+        return futs
 
-    first = [submit(item) for _, item in zip(range(window), pending, strict=False)]
-    ac = distributed.as_completed(first)
+    ac = distributed.as_completed(submit(window), with_results=True, raise_errors=False)
     try:
-        for fut in ac:
-            key, params, seed = meta.pop(fut.key)
-            try:
-                result = fut.result()
-            except Exception as exc:  # e.g. KilledWorker: the point failed
-                result = (None, math.nan, _error_text(exc))
-            fut.release()
-            yield _row(key, params, seed, result)
-            nxt = next(pending, None)
-            if nxt is not None:
-                ac.add(submit(nxt))
+        for batch in ac.batches():
+            for fut, out in batch:
+                group = meta.pop(fut.key)
+                if isinstance(out, BaseException):  # e.g. KilledWorker: the points failed
+                    out = [(None, math.nan, _error_text(out))] * len(group)
+                fut.release()
+                if chunk == 1:
+                    chunk = _chunk_size(out)
+                for (key, params, seed), result in zip(group, out, strict=True):
+                    yield _row(key, params, seed, result)
+            ac.update(submit(len(batch)))
     finally:
         for fut in ac.futures:
             fut.cancel()

@@ -1,0 +1,118 @@
+"""Throughput of focontrol.sweep: serial vs a Dask LocalCluster at 1 and 2 workers.
+
+A 2,000-point sweep of the paper's PID^k experiment (the ready study's
+point function, 0.2 s simulated per run: about 50 ms of work per point) over
+k (10 values) x L/T (5) x mesh damping (4) x backlash (5) x computation delay
+(2) is timed
+
+* serially (``scheduler=None``, in this process),
+* on a ``distributed.LocalCluster`` with 1 and with 2 single-threaded worker
+  processes (cluster start-up timed separately, not in the rate),
+
+and reported as points per second, speed-up against serial and parallel
+efficiency. The scheduling overhead per point is measured twice: with a
+no-op point function on 2 workers (wall time / points: the whole cost of a
+Dask round trip per point), and on the paper sweep as (workers x wall -
+summed in-worker time) / points. Every run is checked to give the same
+table as the serial one (wall times aside). Imports and first-call set-up
+are done before each clock starts (one warm-up point in this process and in
+every worker).
+
+Run: ``.venv/bin/python benchmarks/bench_sweep.py [--points N]``.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import argparse
+import time
+from functools import partial
+from typing import Any
+
+import focontrol as foc
+from focontrol.sweep._paper import paper_pidk_point
+
+GRID: dict[str, list[Any]] = {
+    "k": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0],
+    "memory": [5, 20, 50, 100, 200],
+    "damping": [0.25, 0.5, 1.0, 2.0],
+    "backlash": [0.0, 0.25, 0.5, 1.0, 2.0],
+    "delay": [0, 1],
+    "encoder": [8000],
+}
+
+
+def noop(i: int) -> dict[str, int]:
+    """A point with no work: what is left is the sweep's own cost."""
+    return {"y": i}
+
+
+def warm_up() -> None:
+    """Import the experiment in a worker before the clock starts (as the serial run did)."""
+    paper_pidk_point(0.5, 5, 0.5, 0.5, 0, 8000, duration=0.05, load_time=0.025)
+
+
+def points(n: int) -> list[dict[str, Any]]:
+    from focontrol.sweep._grid import expand
+
+    return list(expand(GRID)[1])[:n]
+
+
+def timed(fn: Any) -> tuple[float, Any]:
+    t0 = time.perf_counter()
+    out = fn()
+    return time.perf_counter() - t0, out
+
+
+def main() -> None:
+    import distributed
+    import pandas as pd
+
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--points", type=int, default=2000)
+    n = ap.parse_args().points
+    func = partial(paper_pidk_point, duration=0.2, load_time=0.1)
+    grid = points(n)
+    print(f"{len(grid)} points of the paper sweep (0.2 s simulated per point)")
+    func(**grid[0])  # imports and first-call set-up outside the timings
+    t_ser, ref = timed(lambda: foc.sweep(func, grid, progress=False))
+    work = float(ref["wall_time"].sum())
+    print(f"serial      : {t_ser:8.1f} s  {n / t_ser:7.2f} pt/s  "
+          f"(mean point {1e3 * work / n:.1f} ms)")  # fmt: skip
+    rates = {"serial": n / t_ser}
+    for workers in (1, 2):
+        t0 = time.perf_counter()
+        with (
+            distributed.LocalCluster(
+                n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+            ) as cl,
+            distributed.Client(cl) as c,
+        ):
+            start = time.perf_counter() - t0
+            c.run(warm_up)
+            t, df = timed(lambda c=c: foc.sweep(func, grid, scheduler=c, progress=False))
+            pd.testing.assert_frame_equal(df.drop(columns="wall_time"),
+                                          ref.drop(columns="wall_time"))  # fmt: skip
+            busy = float(df["wall_time"].sum())
+            over = (workers * t - busy) / n
+            rates[f"{workers}w"] = n / t
+            print(f"{workers} worker(s) : {t:8.1f} s  {n / t:7.2f} pt/s  speed-up "
+                  f"{t_ser / t:4.2f}  efficiency {t_ser / t / workers:5.1%}  "
+                  f"overhead/pt {1e3 * over:5.2f} ms  (cluster start {start:.1f} s, "
+                  f"mean point {1e3 * busy / n:.1f} ms)")  # fmt: skip
+            if workers == 2:
+                nn = max(n, 2000)
+                t_noop, _ = timed(lambda c=c: foc.sweep(noop, {"i": list(range(nn))},
+                                                        scheduler=c, progress=False))  # fmt: skip
+                print(f"no-op points on 2 workers: {nn} in {t_noop:.2f} s = "
+                      f"{1e3 * t_noop / nn:.2f} ms/pt")  # fmt: skip
+    t_noop_s, _ = timed(lambda: foc.sweep(noop, {"i": list(range(20000))}, progress=False))
+    print(f"no-op points serial: 20000 in {t_noop_s:.2f} s = {1e6 * t_noop_s / 20000:.0f} us/pt")
+
+
+if __name__ == "__main__":
+    main()
