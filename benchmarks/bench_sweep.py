@@ -106,7 +106,7 @@ def main() -> None:
                   f"mean point {1e3 * busy / n:.1f} ms)")  # fmt: skip
             if workers == 2:
                 nn = max(n, 2000)
-                t_noop, _ = timed(lambda c=c: foc.sweep(noop, {"i": list(range(nn))},
+                t_noop, _ = timed(lambda c=c, nn=nn: foc.sweep(noop, {"i": list(range(nn))},
                                                         scheduler=c, progress=False))  # fmt: skip
                 print(f"no-op points on 2 workers: {nn} in {t_noop:.2f} s = "
                       f"{1e3 * t_noop / nn:.2f} ms/pt")  # fmt: skip
