@@ -2,21 +2,18 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import pytest
 
 from focontrol.cli.main import build_parser, main
 
 
-def test_demo_help_lists_options() -> None:
-    out = subprocess.run(
-        [sys.executable, "-m", "focontrol.cli.main", "demo", "--help"],
-        capture_output=True, text=True, check=True,
-    )  # fmt: skip
+def test_demo_help_lists_options(capsys) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["demo", "--help"])
+    assert exc.value.code == 0
+    out = capsys.readouterr().out
     for opt in ("--orders", "--memory", "--dt", "--damping", "--load-torque", "--out"):
-        assert opt in out.stdout
+        assert opt in out
 
 
 def test_reduced_demo_writes_report(tmp_path, capsys) -> None:
