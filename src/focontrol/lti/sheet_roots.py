@@ -416,6 +416,33 @@ def _estimate(p: FPoly) -> int:
     return n
 
 
+def _merge_multiple(t: _Terms, z: ComplexArray) -> tuple[ComplexArray, np.ndarray]:
+    """Refine multiple roots (Newton with multiplicity) and merge their copies."""
+    m = _multiplicity(t, z)
+    if not np.any(m > 1):
+        return z, m
+    z = z.copy()
+    for k in np.flatnonzero(m > 1):
+        zk = complex(z[k])
+        for _ in range(8):
+            F, F1, _mag = t.values(np.array([zk]), 1)
+            if F1[0] == 0:
+                break
+            step = complex(m[k] * F[0] / F1[0])
+            if not abs(step) < 0.1:
+                break
+            zk -= step
+        z[k] = zk
+    keep = np.ones(z.size, dtype=bool)
+    for k in np.argsort(-m):
+        if keep[k] and m[k] > 1:
+            close = np.abs(z - z[k]) <= 1e-5 * max(1.0, abs(z[k]))
+            close[k] = False
+            keep &= ~close
+    z = z[keep]
+    return z, _multiplicity(t, z)
+
+
 def _starts(t: _Terms, max_roots: int) -> ComplexArray:
     """Asymptotic zeros of each Newton-polygon edge with Im z >= 0."""
     chains = _chains(t)
@@ -507,14 +534,14 @@ def sheet_roots(p: FPoly, *, max_roots: int = MAX_SHEET_ROOTS) -> ComplexArray:
     found = _merge(_accept(t, _newton(t, starts, np.zeros(0, dtype=complex))))
     for rnd in range(4):
         found = found[np.abs(found.imag) <= math.pi + sliver]
-        mult = _multiplicity(t, found)
+        found, mult = _merge_multiple(t, found)
         if int(np.sum(mult)) >= need:
             break
         known = found
         more = _accept(t, _newton(t, _extra_starts(t, need - int(np.sum(mult)), rnd), known))
         found = _merge(np.concatenate([found, more]))
     found = found[np.abs(found.imag) <= math.pi + sliver]
-    mult = _multiplicity(t, found)
+    found, mult = _merge_multiple(t, found)
     upper = np.abs(found.imag - math.pi) < sliver
     lower = np.abs(found.imag + math.pi) < sliver
     inside = ~upper & ~lower
