@@ -143,9 +143,9 @@ def test_frequency_response_rejects_omega_limits() -> None:
         foc.frequency_response(foc.fotf("1/(s+1)"), omega_limits=(10.0, 1.0))
 
 
-@pytest.mark.parametrize("bad", ["1/(s+1)", 3.0, np.eye(2), None])
+@pytest.mark.parametrize("bad", [3j, np.eye(2), None])
 def test_frequency_response_rejects_sysdata(bad: object) -> None:
-    with pytest.raises(TypeError, match=r"sysdata must be an FOTF, a FOSS, a control"):
+    with pytest.raises(TypeError, match=r"sysdata must be an FOTF, a FOSS, a model string"):
         foc.frequency_response(bad, W)
 
 

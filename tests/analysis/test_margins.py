@@ -120,7 +120,7 @@ def test_stability_margins_epsw_and_types() -> None:
 
 def test_stability_margins_rejects_sys() -> None:
     with pytest.raises(TypeError, match="sys must be an FOTF"):
-        foc.stability_margins("1/(s+1)")
+        foc.stability_margins([1.0, 1.0])
     mimo = foc.FOSS(-np.eye(2), np.eye(2), np.eye(2), np.zeros((2, 2)), 0.5)
     with pytest.raises(ValueError, match="sys must be SISO"):
         foc.margin(mimo)

@@ -81,7 +81,7 @@ def test_root_locus_rejects_sys() -> None:
     with pytest.raises(NumericalError, match="commensurate"):
         foc.root_locus(foc.FOTF([1.0], [0.0], [1.0, 1.0, 1.0], [math.sqrt(2), 1.0, 0.0]))
     with pytest.raises(TypeError, match="sys must be an FOTF"):
-        foc.root_locus("1/(s+1)")
+        foc.root_locus([1.0, 1.0])
 
 
 def test_root_locus_rejects_gains() -> None:

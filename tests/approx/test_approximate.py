@@ -192,7 +192,7 @@ def test_approximate_accepts_string() -> None:
 
 def test_approximate_rejects_sys() -> None:
     with pytest.raises(TypeError, match="sys must be an FOTF"):
-        foc.approximate(control.tf([1], [1, 1]))
+        foc.approximate([1.0, 1.0])
 
 
 def test_approximate_rejects_method() -> None:

@@ -295,8 +295,8 @@ def test_reduce_h2_rejects_criterion() -> None:
 
 def test_reduce_h2_rejects_sys() -> None:
     with pytest.raises(TypeError, match="sys must be an FOTF"):
-        foc.reduce_h2(3.0, 0, 1)
-    with pytest.raises(TypeError, match="continuous"):
+        foc.reduce_h2(None, 0, 1)
+    with pytest.raises(ValueError, match="continuous"):
         foc.reduce_h2(control.tf([1], [1, 0.5], 0.1), 0, 1)
 
 

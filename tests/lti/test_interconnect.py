@@ -97,7 +97,7 @@ def test_feedback_rejects_sign() -> None:
 
 def test_feedback_rejects_sys() -> None:
     with pytest.raises(TypeError, match="sys1 must be an FOTF"):
-        feedback("s")
+        feedback(None)
     with pytest.raises(TypeError, match="sys2 must be an FOTF"):
         feedback(fotf("s"), [1])
 
@@ -109,6 +109,6 @@ def test_feedback_identically_singular_loop() -> None:
 
 def test_series_parallel_reject_sys() -> None:
     with pytest.raises(TypeError, match="sys2 must be an FOTF"):
-        series(fotf("s"), "x")
+        series(fotf("s"), object())
     with pytest.raises(TypeError, match="sys1 must be an FOTF"):
         parallel(None)

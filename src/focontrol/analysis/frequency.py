@@ -19,60 +19,32 @@ the functions) and are re-exported here.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
 
+from .._errors import FocontrolWarning
 from .._typing import ArrayLike, ComplexArray, FloatArray, IntArray
 from .._validation import as_float_array, check_int
+from ..lti._causality import noncausal_reason
+from ..lti._coerce import _is_control_lti, as_fotf, as_model
 from ..lti.foss import FOSS
-from ..lti.fotf import FOTF
+from ..lti.fotf import FOTF, _asymptote_at_zero
 from ..lti.fpoly import ORDER_TOL, FPoly
 from ..plot import bode_plot, nichols_plot, nyquist_plot
 
 __all__ = ["bode_plot", "frequency_response", "nichols_plot", "nyquist_plot"]
 
-_ALLOWED = "an FOTF, a FOSS, a control.TransferFunction or a control.StateSpace"
 #: Bisections in x = ln(omega) search [-700, 700] (exp stays finite).
 _LN_OMEGA_MAX = 700.0
 
 
 # --------------------------------------------------------------------- models
-def _is_control_lti(sys: object) -> bool:
-    mod = type(sys).__module__
-    return mod.startswith("control") and type(sys).__name__ in ("TransferFunction", "StateSpace")
-
-
-def _coerce_model(sys: object, name: str = "sys") -> FOTF | FOSS:
-    """Return ``sys`` as an FOTF or FOSS (python-control systems converted)."""
-    if isinstance(sys, (FOTF, FOSS)):
-        return sys
-    if _is_control_lti(sys):
-        import control
-
-        lti: Any = sys
-        if not lti.isctime():
-            raise ValueError(f"{name} must be a continuous-time system, got dt={lti.dt}")
-        if isinstance(lti, control.TransferFunction) and lti.issiso():
-            return FOTF.from_control(lti)
-        ss = control.ss(lti)
-        return FOSS(ss.A, ss.B, ss.C, ss.D, 1.0)
-    raise TypeError(f"{name} must be {_ALLOWED}, got {type(sys).__name__}")
-
-
-def _siso_fotf(sys: object, name: str = "sys") -> FOTF:
-    """Return a SISO ``sys`` as an FOTF (TypeError/ValueError otherwise)."""
-    m = _coerce_model(sys, name)
-    if isinstance(m, FOSS):
-        if not m.issiso():
-            raise ValueError(
-                f"{name} must be SISO, got {m.noutputs} outputs and {m.ninputs} inputs"
-            )
-        g = m.to_fotf()
-        assert isinstance(g, FOTF)
-        return g
-    return m
+# one coercion for every entry point (model strings, numbers, python-control)
+_coerce_model = as_model
+_siso_fotf = as_fotf
 
 
 def _response(model: FOTF | FOSS, w: FloatArray) -> ComplexArray:
@@ -252,7 +224,7 @@ def _analysis_grid(
 
 
 def _refine_phase(
-    g: FOTF, w: FloatArray, H: ComplexArray, max_step: float = math.pi / 4, levels: int = 12
+    g: FOTF | FPoly, w: FloatArray, H: ComplexArray, max_step: float = math.pi / 4, levels: int = 12
 ) -> tuple[FloatArray, ComplexArray]:
     """Insert midpoints where the phase or log-gain jumps between samples."""
     for _ in range(levels):
@@ -270,6 +242,53 @@ def _refine_phase(
         idx = np.argsort(w)
         w, H = w[idx], H[idx]
     return w, H
+
+
+# ---------------------------------------------------------------- exact phase
+def _continuous_arg(p: FPoly, w: FloatArray) -> FloatArray:
+    """arg p(j w) continuous in w > 0, anchored at its w -> 0 asymptote.
+
+    As w -> 0, p(j w) ~ c0 (j w)**m (term delays expanded), whose argument
+    is m pi/2 + arg c0 (principal: 0 or pi). The ratio p/(c0 (j w)**m) is
+    followed on a log grid from a frequency where it is within 0.1 of 1 up
+    to max(w), refined until its phase moves < pi/4 between samples, and
+    unwrapped.
+    """
+    c0, m = _asymptote_at_zero(p)
+    anchor = m * math.pi / 2 + (math.pi if c0 < 0 else 0.0)
+
+    def ratio(x: FloatArray) -> ComplexArray:
+        with np.errstate(all="ignore"):
+            return np.asarray(p(1j * x) / (c0 * (1j * x) ** m), dtype=complex)
+
+    w_top = float(np.max(w))
+    w0 = float(np.min(w))
+    for _ in range(60):  # decades down to where the lowest-order term dominates
+        if abs(complex(ratio(np.array([w0]))[0]) - 1.0) < 0.1:
+            break
+        w0 /= 10.0
+    base = np.geomspace(w0, w_top, max(int(50 * math.log10(w_top / w0)) + 2, 2))
+    grid = np.unique(np.concatenate([base, w]))
+    R = ratio(grid)
+    grid, R = _refine_phase(p, grid, R * (c0 * (1j * grid) ** m))
+    with np.errstate(all="ignore"):
+        R = R / (c0 * (1j * grid) ** m)
+    ph = np.unwrap(np.angle(R))
+    out: FloatArray = anchor + np.interp(w, grid, ph)
+    return out
+
+
+def _exact_phase(g: FOTF, w: FloatArray) -> FloatArray:
+    """Principal-branch phase of G(j w) in radians, continuous in w.
+
+    arg N - arg D - w tau, each argument anchored at its low-frequency
+    asymptote, so the phase starts at (p - q) pi/2 + arg(b0/a0) for
+    G ~ b0 s^p / (a0 s^q) as w -> 0 (s^0.5: +45 deg, not -315 deg).
+    """
+    if g.is_zero():
+        return np.zeros(w.shape)
+    out: FloatArray = _continuous_arg(g.num, w) - _continuous_arg(g.den, w) - w * g.delay
+    return out
 
 
 # -------------------------------------------------------------- root finding
@@ -325,6 +344,21 @@ def _sign_changes(y: FloatArray) -> IntArray:
 
 
 # ----------------------------------------------------------------- public API
+def _model_name(sysdata: Any, model: FOTF | FOSS) -> str:
+    """Label of a model: python-control's name, else the model string."""
+    if _is_control_lti(sysdata):
+        nm = str(getattr(sysdata, "name", "") or "")
+        if nm:
+            return nm
+    if isinstance(model, FOTF):
+        return repr(model)
+    if model.issiso():
+        g = model.to_fotf()
+        if isinstance(g, FOTF):
+            return repr(g)
+    return f"FOSS(alpha={model.alpha:g}, {model.nstates} states)"
+
+
 def frequency_response(
     sysdata: Any,
     omega: ArrayLike | None = None,
@@ -348,7 +382,10 @@ def frequency_response(
     omega_num : int, default 1000
         Number of points of the default grid.
     name : str, optional
-        Name of the returned FRD system (python-control's ``sysname``).
+        Label of the returned FRD (its ``sysname``, which python-control's
+        plots put in legends and titles; also its ``name`` when valid there).
+        Default: the name of a python-control system, else the model string
+        (``repr`` of the FOTF, e.g. ``"1/(s^0.5 + 1)"``).
 
     Returns
     -------
@@ -396,6 +433,15 @@ def frequency_response(
         ]
         return control.FrequencyResponseList(out)
     model = _coerce_model(sysdata, "sysdata")
+    if isinstance(model, FOTF):
+        reason = noncausal_reason(model, "sysdata")
+        if reason is not None:
+            warnings.warn(
+                f"{reason}; its frequency response is computed, but it is not the "
+                "response of a realizable system",
+                FocontrolWarning,
+                stacklevel=2,
+            )
     omega_num = check_int("omega_num", omega_num, ge=2)
     if omega is None:
         lim: tuple[float, float] | None = None
@@ -417,11 +463,10 @@ def frequency_response(
             bad = float(np.min(w)) if w.size else "an empty array"
             raise ValueError(f"omega must contain values > 0, got {bad}")
     H = _response(model, w)
-    if name is None and _is_control_lti(sysdata):
-        name = str(getattr(sysdata, "name", "")) or None
+    label = _model_name(sysdata, model) if name is None else name
     kw: dict[str, Any] = {"return_magphase": True}
-    if name is not None:
-        kw["name"] = name
+    if "." not in label:  # python-control's system names cannot contain "."
+        kw["name"] = label
     frd = control.FrequencyResponseData(H, w, **kw)
-    frd.sysname = frd.name  # python-control's plots label curves by sysname
+    frd.sysname = label  # python-control's plots and legends label curves by sysname
     return frd

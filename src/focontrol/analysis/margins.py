@@ -23,6 +23,7 @@ import numpy as np
 
 from .._typing import ComplexArray, FloatArray
 from .._validation import check_real
+from ..lti._causality import advanced_loop_reason, noncausal_reason
 from ..lti.fotf import FOTF
 from ..lti.fpoly import ORDER_TOL
 from .frequency import (
@@ -248,7 +249,11 @@ def stability_margins(sys: Any, returnall: bool = False, epsw: float = 0.0) -> t
     TypeError
         If ``sys`` is not a supported system type.
     ValueError
-        If ``sys`` is MIMO or discrete-time, or ``epsw`` < 0.
+        If ``sys`` is MIMO or discrete-time, or ``epsw`` < 0; if ``sys`` is
+        non-causal (a net factor exp(+T s)) or the loop is improper with a
+        delay (D + N exp(-tau s) of advanced type: unstable for every gain),
+        where margins are not defined. An improper loop without delay (e.g.
+        a PD controller times s^-0.5) is analysed normally.
 
     Notes
     -----
@@ -286,6 +291,9 @@ def stability_margins(sys: Any, returnall: bool = False, epsw: float = 0.0) -> t
         raise TypeError(f"returnall must be a bool, got {type(returnall).__name__}")
     epsw = check_real("epsw", epsw, ge=0.0)
     g = _siso_fotf(sys)
+    reason = noncausal_reason(g) or advanced_loop_reason(g)
+    if reason is not None:
+        raise ValueError(f"stability margins are not defined: {reason}")
     if g.is_zero():
         w180 = wc = wstab = np.zeros(0)
     else:
@@ -351,7 +359,8 @@ def margin(sys: Any) -> tuple[float, float, float, float]:
     TypeError
         If ``sys`` is not a supported system type.
     ValueError
-        If ``sys`` is MIMO or discrete-time.
+        If ``sys`` is MIMO or discrete-time, non-causal, or improper with a
+        delay (see :func:`stability_margins`).
 
     Notes
     -----

@@ -25,6 +25,7 @@ import numpy as np
 from .._errors import NumericalError
 from .._typing import FloatArray
 from .._validation import check_real
+from ..lti._causality import noncausal_reason
 from ..lti.fotf import FOTF
 from ..lti.fpoly import ORDER_TOL
 from .frequency import _analysis_grid, _analysis_range, _bracket_solve, _siso_fotf
@@ -142,6 +143,15 @@ def _peaks(g: FOTF, lo: float, hi: float, hints: list[float]) -> tuple[FloatArra
     return wp, vp
 
 
+def _causal_siso(sys: Any) -> FOTF:
+    """SISO FOTF of ``sys``; ValueError for a non-causal model (norm not defined)."""
+    g = _siso_fotf(sys)
+    reason = noncausal_reason(g)
+    if reason is not None:
+        raise ValueError(f"system norms are not defined: {reason}")
+    return g
+
+
 def _lead_coeff(p: Any) -> float:
     """Coefficient of the highest-order delay-free term of an FPoly."""
     sel = (np.abs(p.orders - p.degree) <= ORDER_TOL) & (p.delays == 0.0)
@@ -180,7 +190,8 @@ def hinfnorm(sys: Any) -> tuple[float, float]:
     TypeError
         If ``sys`` is not a supported type.
     ValueError
-        If ``sys`` is MIMO or discrete-time.
+        If ``sys`` is MIMO, discrete-time or non-causal (a net factor
+        exp(+T s): the norm, a sup over Re s > 0, is not defined).
     focontrol.NumericalError
         If stability cannot be decided (see :func:`focontrol.stability`).
 
@@ -206,7 +217,7 @@ def hinfnorm(sys: Any) -> tuple[float, float]:
     >>> round(val, 10), round(w, 4)
     (1.4142135624, 0.7937)
     """
-    g = _siso_fotf(sys)
+    g = _causal_siso(sys)
     if g.is_zero():
         return 0.0, 0.0
     r = g.relative_order()
@@ -254,7 +265,8 @@ def h2norm(sys: Any, *, rtol: float = 1e-10) -> float:
     TypeError
         If ``sys`` is not a supported type.
     ValueError
-        If ``sys`` is MIMO or discrete-time, or ``rtol`` is not in (0, 1e-3].
+        If ``sys`` is MIMO, discrete-time or non-causal (a net factor
+        exp(+T s)), or ``rtol`` is not in (0, 1e-3].
     focontrol.NumericalError
         If the quadrature fails or stability cannot be decided.
 
@@ -279,7 +291,7 @@ def h2norm(sys: Any, *, rtol: float = 1e-10) -> float:
     0.707106781187
     """
     rtol = check_real("rtol", rtol, gt=0.0, le=1e-3)
-    g = _siso_fotf(sys)
+    g = _causal_siso(sys)
     if g.is_zero():
         return 0.0
     r = g.relative_order()

@@ -119,12 +119,9 @@ def approximate(
     >>> round(float(H.dcgain()), 6)
     1.0
     """
-    from ..lti import FOTF, fotf
+    from ..lti._coerce import as_fotf
 
-    if isinstance(sys, str):
-        sys = fotf(sys)
-    if not isinstance(sys, FOTF):
-        raise TypeError(f"sys must be an FOTF or a model string, got {type(sys).__name__}")
+    sys = as_fotf(sys, "sys")
     name = check_option("method", method, _METHODS)
     lo, hi = check_band(wb, wh)
     n_approx = check_int("N", N, ge=1)

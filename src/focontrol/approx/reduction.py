@@ -176,10 +176,11 @@ def reduce_h2(
     >>> r.success
     True
     """
-    from ..lti import FOTF, fotf
+    from ..lti import FOTF
+    from ..lti._coerce import as_fotf
 
-    if isinstance(sys, str):
-        sys = fotf(sys)
+    if not isinstance(sys, FOTF):
+        sys = as_fotf(sys, "sys")
     n_b = check_int("nb", nb, ge=0)
     n_a = check_int("na", na, ge=1)
     if not n_b < n_a:

@@ -228,21 +228,10 @@ def measure_loop(
 
 
 def as_plant(plant: Any, name: str = "plant") -> FOTF:
-    """Coerce a plant (FOTF, model string, control.TransferFunction, number)."""
-    from ..lti.fotf import fotf
+    """Coerce a plant with the one model coercion (FOTF, string, number, LTI)."""
+    from ..lti._coerce import as_fotf
 
-    if isinstance(plant, FOTF):
-        g = plant
-    elif isinstance(plant, str):
-        g = fotf(plant)
-    else:
-        try:
-            g = fotf(plant)
-        except TypeError as exc:
-            raise TypeError(
-                f"{name} must be an FOTF, a model string or a control.TransferFunction, "
-                f"got {type(plant).__name__}"
-            ) from exc
+    g = as_fotf(plant, name)
     if g.is_zero():
         raise ValueError(f"{name} must not be zero")
     if not g.is_causal():

@@ -19,13 +19,9 @@ __all__ = ["feedback", "parallel", "series"]
 
 
 def _as_fotf(name: str, x: Any) -> FOTF:
-    o = FOTF._coerce(x)
-    if o is None:
-        raise TypeError(
-            f"{name} must be an FOTF, a real number or a control.TransferFunction, "
-            f"got {type(x).__name__}"
-        )
-    return o
+    from ._coerce import as_fotf
+
+    return as_fotf(x, name)
 
 
 def _fold(op: Callable[[FOTF, FOTF], FOTF], sys1: Any, sysn: tuple[Any, ...]) -> FOTF:
@@ -41,9 +37,9 @@ def feedback(sys1: Any, sys2: Any = 1, sign: int = -1) -> FOTF:
 
     Parameters
     ----------
-    sys1 : FOTF, float or control.TransferFunction
+    sys1 : FOTF, model string, float or python-control system
         Forward path G = N1/D1 exp(-T1 s).
-    sys2 : FOTF, float or control.TransferFunction, default 1
+    sys2 : FOTF, model string, float or python-control system, default 1
         Feedback path H = N2/D2 exp(-T2 s).
     sign : {-1, 1}, default -1
         -1 for negative feedback (python-control's convention).
@@ -95,9 +91,9 @@ def series(sys1: Any, *sysn: Any) -> FOTF:
 
     Parameters
     ----------
-    sys1 : FOTF, float or control.TransferFunction
+    sys1 : FOTF, model string, float or python-control system
         First system.
-    *sysn : FOTF, float or control.TransferFunction
+    *sysn : FOTF, model string, float or python-control system
         Further systems.
 
     Returns
@@ -126,9 +122,9 @@ def parallel(sys1: Any, *sysn: Any) -> FOTF:
 
     Parameters
     ----------
-    sys1 : FOTF, float or control.TransferFunction
+    sys1 : FOTF, model string, float or python-control system
         First system.
-    *sysn : FOTF, float or control.TransferFunction
+    *sysn : FOTF, model string, float or python-control system
         Further systems; the delays may differ (exact quasi-polynomial
         numerator), unlike MATLAB's ``plus``.
 
