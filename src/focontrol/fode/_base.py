@@ -21,7 +21,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import scipy.linalg as sla
 
 from .._typing import FloatArray, IntArray
 from ._history import _Memory
@@ -31,8 +30,10 @@ __all__ = [
 ]
 
 
-#: Systems up to this size use an explicit inverse of the Newton matrix.
+#: Systems up to this size (without an ensemble) step with Python floats.
 _SMALL = 8
+#: Relative step of the forward-difference Jacobian.
+_SQRT_EPS = math.sqrt(float(np.finfo(np.float64).eps))
 
 
 class _StepFailure(Exception):
@@ -40,7 +41,11 @@ class _StepFailure(Exception):
 
 
 class _Problem:
-    """A validated Caputo FODE system on a uniform grid (private)."""
+    """A validated Caputo FODE system (or ensemble of systems) on a uniform grid.
+
+    Internally every signal is stored over ``n_cols = n * k`` columns, component
+    i of ensemble member j in column ``i * k + j`` (k = 1 without an ensemble).
+    """
 
     def __init__(
         self,
@@ -51,19 +56,28 @@ class _Problem:
         y0: FloatArray,
         alpha: FloatArray,
         jac: Callable[..., Any] | None,
+        vectorized: bool = False,
     ) -> None:
         self._fun = fun
         self._jac = jac
         self.t0 = t0
         self.h = h
         self.n_steps = n_steps
+        self.size = n_steps + 1
+        self.vectorized = vectorized
+        if y0.ndim == 2:
+            y0 = y0[:, :, None]
         self.n = y0.shape[0]
-        self.y0 = y0  # shape (n, m)
+        self.k = y0.shape[2]
+        self.n_cols = self.n * self.k
+        self.y0 = y0  # shape (n, m, k)
         self.alpha = alpha
         self.t: FloatArray = t0 + h * np.arange(n_steps + 1, dtype=np.float64)
         self.nfev = 0
         self.has_jac = jac is not None
         self.h_alpha: FloatArray = h**alpha
+        #: step with Python floats (small systems, no ensemble)
+        self.use_lists = not vectorized and self.n <= _SMALL
 
     # --- grouping of components with equal orders -------------------------
     def groups(self) -> list[tuple[float, IntArray]]:
@@ -73,139 +87,161 @@ class _Problem:
             out.append((float(a), np.flatnonzero(self.alpha == a).astype(np.int64)))
         return out
 
+    def columns(self, arr: FloatArray) -> FloatArray:
+        """Per-component array (n, ...) spread over the columns: shape (..., n_cols)."""
+        rep = np.repeat(np.asarray(arr, dtype=np.float64), self.k, axis=0)
+        return np.ascontiguousarray(np.moveaxis(rep, 0, -1))
+
+    def y0_cols(self) -> FloatArray:
+        """Initial values y(t0) per column, shape (n_cols,)."""
+        return np.ascontiguousarray(self.y0[:, 0, :].reshape(self.n_cols))
+
     def taylor(self) -> FloatArray:
-        """Taylor term T_i(t_n), shape (n, N + 1)."""
+        """Taylor term T_i(t_n) per column, shape (N + 1, n_cols)."""
         tau = self.t - self.t0
-        out = np.zeros((self.n, self.n_steps + 1))
+        out = np.zeros((self.size, self.n, self.k))
         for i in range(self.n):
             mi = math.ceil(self.alpha[i])
             for k in range(min(mi, self.y0.shape[1])):
-                if self.y0[i, k] != 0.0:
-                    out[i] += self.y0[i, k] * tau**k / math.factorial(k)
-        return out
+                if np.any(self.y0[i, k] != 0.0):
+                    out[:, i, :] += tau[:, None] ** k / math.factorial(k) * self.y0[i, k][None, :]
+        return out.reshape(self.size, self.n_cols)
 
     # --- right-hand side and Jacobian ---------------------------------------
-    def f(self, t: float, y: FloatArray) -> FloatArray:
-        """Evaluate fun, check its shape, count it; non-finite -> _StepFailure."""
+    def _shape_error(self, what: str, want: tuple[int, ...], got: tuple[int, ...]) -> ValueError:
+        return ValueError(f"{what} must return an array of shape {want}, got shape {got}")
+
+    def _coerce(self, out: Any) -> FloatArray:
+        """fun's value as float64 of shape (n,), or a ValueError naming the shape."""
+        arr = np.asarray(out, dtype=np.float64)
+        if arr.shape != (self.n,) and not (self.n == 1 and arr.size == 1):
+            raise self._shape_error("fun", (self.n,), arr.shape)
+        return arr.reshape(self.n)
+
+    def scalar_value(self, out: Any, r: Any = None) -> float:
+        """Slow path of :meth:`scalar_rhs`: fun's value ``out`` (its item ``r``) as a float."""
+        if type(r) is not float or r - r != 0.0:
+            r = float(self._coerce(out)[0])
+        if r - r != 0.0:
+            raise _StepFailure("fun returned a non-finite value")
+        return float(r)
+
+    def scalar_rhs(self) -> Callable[[float, float], float]:
+        """fun for n = 1 as a float -> float function (counts calls, checks finiteness)."""
+        fun, array, ndarray, value = self._fun, np.array, np.ndarray, self.scalar_value
+
+        def f(t: float, v: float) -> float:
+            self.nfev += 1
+            out = fun(t, array([v]))
+            r = out.item() if type(out) is ndarray and out.size == 1 else None
+            if type(r) is not float or r - r != 0.0:
+                return value(out, r)
+            return r
+
+        return f
+
+    def list_rhs(self) -> Callable[[float, list[float]], list[float]]:
+        """fun for a small system as a list -> list function (counts, checks)."""
+        fun, array, ndarray, f64 = self._fun, np.array, np.ndarray, np.dtype(np.float64)
+        shape = (self.n,)
+
+        def f(t: float, y: list[float]) -> list[float]:
+            self.nfev += 1
+            out = fun(t, array(y))
+            if type(out) is ndarray and out.shape == shape and out.dtype is f64:
+                vals: list[float] = out.tolist()
+            else:
+                vals = self._coerce(out).tolist()
+            total = sum(vals)
+            if total - total != 0.0 and not all(math.isfinite(v) for v in vals):
+                raise _StepFailure("fun returned a non-finite value")
+            return vals
+
+        return f
+
+    def f_array(self, t: float, y: FloatArray) -> FloatArray:
+        """fun at a state of shape (n, k); returns shape (n, k)."""
         self.nfev += 1
-        out = np.asarray(self._fun(t, y.copy()), dtype=np.float64)
-        if out.shape != (self.n,):
-            if self.n == 1 and out.size == 1:
-                out = out.reshape(1)
+        if self.vectorized:
+            arr = np.asarray(self._fun(t, y.copy()), dtype=np.float64)
+            if arr.shape != (self.n, self.k):
+                if self.n == 1 and arr.shape == (self.k,):
+                    arr = arr.reshape(1, self.k)
+                else:
+                    raise self._shape_error("fun (vectorized)", (self.n, self.k), arr.shape)
+        else:
+            arr = np.asarray(self._fun(t, y[:, 0].copy()), dtype=np.float64)
+            if arr.shape != (self.n,) and not (self.n == 1 and arr.size == 1):
+                raise self._shape_error("fun", (self.n,), arr.shape)
+            arr = arr.reshape(self.n, 1)
+        if not np.isfinite(arr).all():
+            raise _StepFailure("fun returned a non-finite value")
+        return arr
+
+    def _user_jac(self, t: float, y: FloatArray) -> FloatArray:
+        """User Jacobian as shape (k, n, n); y has shape (n,) or (n, k)."""
+        assert self._jac is not None
+        jac = np.asarray(self._jac(t, y.copy()), dtype=np.float64)
+        n, k = self.n, self.k
+        if self.vectorized:
+            if jac.shape == (n, n):
+                jac = np.broadcast_to(jac[None], (k, n, n))
+            elif jac.shape == (n, n, k):
+                jac = np.moveaxis(jac, 2, 0)
             else:
                 raise ValueError(
-                    f"fun must return an array of shape ({self.n},), got shape {out.shape}"
+                    f"jac (vectorized) must return an array of shape ({n}, {n}, {k}) "
+                    f"or ({n}, {n}), got shape {jac.shape}"
                 )
-        if not np.isfinite(out).all():
-            raise _StepFailure("fun returned a non-finite value")
-        return out
+        elif jac.shape != (n, n):
+            if n == 1 and jac.size == 1:
+                jac = jac.reshape(1, 1)
+            else:
+                raise self._shape_error("jac", (n, n), jac.shape)
+            jac = jac[None]
+        else:
+            jac = jac[None]
+        if not np.all(np.isfinite(jac)):
+            raise _StepFailure("jac returned a non-finite value")
+        return jac
 
-    def jacobian(self, t: float, y: FloatArray, fy: FloatArray) -> FloatArray:
-        """User Jacobian df/dy, or forward differences (n extra evaluations)."""
+    def jac_list(self, t: float, y: list[float], fy: list[float]) -> FloatArray:
+        """df/dy (n, n) at a float state: user ``jac`` or forward differences."""
         if self._jac is not None:
-            jac = np.asarray(self._jac(t, y.copy()), dtype=np.float64)
-            if jac.shape != (self.n, self.n):
-                if self.n == 1 and jac.size == 1:
-                    jac = jac.reshape(1, 1)
-                else:
-                    raise ValueError(
-                        f"jac must return an array of shape ({self.n}, {self.n}), "
-                        f"got shape {jac.shape}"
-                    )
-            if not np.all(np.isfinite(jac)):
-                raise _StepFailure("jac returned a non-finite value")
-            return jac
-        jac = np.empty((self.n, self.n))
-        sqrt_eps = math.sqrt(np.finfo(float).eps)
-        for k in range(self.n):
-            dk = sqrt_eps * max(1.0, abs(float(y[k])))
+            user: FloatArray = self._user_jac(t, np.array(y))[0]
+            return user
+        n = self.n
+        jac = np.empty((n, n))
+        f = self.list_rhs()
+        for c in range(n):
+            dk = _SQRT_EPS * max(1.0, abs(y[c]))
+            yk = list(y)
+            yk[c] += dk
+            fk = f(t, yk)
+            for r in range(n):
+                jac[r, c] = (fk[r] - fy[r]) / dk
+        return jac
+
+    def jac_array(self, t: float, y: FloatArray, fy: FloatArray) -> FloatArray:
+        """df/dy per member, shape (k, n, n): user ``jac`` or forward differences."""
+        if self._jac is not None:
+            return self._user_jac(t, y if self.vectorized else y[:, 0])
+        jac = np.empty((self.k, self.n, self.n))
+        for c in range(self.n):
+            dk = _SQRT_EPS * np.maximum(1.0, np.abs(y[c]))
             yk = y.copy()
-            yk[k] += dk
-            jac[:, k] = (self.f(t, yk) - fy) / dk
+            yk[c] += dk
+            jac[:, :, c] = ((self.f_array(t, yk) - fy) / dk).T
         return jac
 
 
 @dataclass(frozen=True)
 class _Outcome:
-    """Raw result of a stepper: y (n, steps done + 1), success, message."""
+    """Raw result of a stepper: y (n_cols, steps done + 1), success, message."""
 
     y: FloatArray
     success: bool
     message: str
-
-
-class _Newton:
-    """Solve y = R + gamma * f(t, y) by (simplified) Newton iterations.
-
-    The iteration matrix I - diag(gamma) J is kept between steps and refreshed
-    only when the iteration stalls (or at every iteration when the user gives
-    ``jac``, which is then cheap).
-    """
-
-    def __init__(self, prob: _Problem, gamma: FloatArray, tol: float, max_iter: int) -> None:
-        self.prob = prob
-        self.gamma = gamma
-        self.tol = tol
-        self.max_iter = max_iter
-        self._lu: Any = None
-
-    def _factor(self, t: float, y: FloatArray, fy: FloatArray) -> None:
-        jac = self.prob.jacobian(t, y, fy)
-        mat = np.eye(self.prob.n) - self.gamma[:, None] * jac
-        if self.prob.n <= _SMALL:
-            # explicit inverse: cheaper than LU calls for tiny systems
-            try:
-                inv = np.linalg.inv(mat)
-            except np.linalg.LinAlgError as exc:
-                raise _StepFailure("singular Newton matrix") from exc
-            if not np.all(np.isfinite(inv)):
-                raise _StepFailure("singular Newton matrix")
-            self._lu = inv
-            return
-        lu, piv = sla.lu_factor(mat, check_finite=False)
-        if np.any(np.diag(lu) == 0.0) or not np.all(np.isfinite(lu)):
-            raise _StepFailure("singular Newton matrix")
-        self._lu = (lu, piv)
-
-    def _apply(self, res: FloatArray) -> FloatArray:
-        if self.prob.n <= _SMALL:
-            out: FloatArray = self._lu @ res
-            return out
-        sol: FloatArray = sla.lu_solve(self._lu, res, check_finite=False)
-        return sol
-
-    def solve(
-        self, t: float, rhs: FloatArray, y: FloatArray, fy: FloatArray
-    ) -> tuple[FloatArray, FloatArray]:
-        """Return (y, f(t, y)) solving the step equation; ``fy = f(t, y_guess)``."""
-        for attempt in range(2):
-            fresh = False
-            if self._lu is None or self.prob.has_jac or attempt == 1:
-                self._factor(t, y, fy)
-                fresh = True
-            prev = math.inf
-            for _ in range(self.max_iter):
-                res = y - rhs - self.gamma * fy
-                dy = self._apply(res)
-                y = y - dy
-                fy = self.prob.f(t, y)
-                size = float(np.abs(dy).max())
-                scale = self.tol * (1.0 + float(np.abs(y).max()))
-                if size <= scale:
-                    return y, fy
-                rate = size / prev  # 0 on the first iteration (prev = inf)
-                if 0.0 < rate < 1.0 and rate / (1.0 - rate) * size <= scale:
-                    return y, fy  # contraction estimate of the remaining error
-                if rate > 0.5 and not fresh:
-                    break  # stalled with an old matrix: refresh it
-                prev = size
-                if self.prob.has_jac:
-                    self._factor(t, y, fy)
-            if fresh and attempt == 1:
-                break
-        raise _StepFailure(
-            f"Newton iteration did not converge in {self.max_iter} iterations"
-        )
 
 
 class FodeMethod(ABC):
@@ -257,29 +293,23 @@ class _NewtonMethod(FodeMethod):
         if self.max_iter < 1:
             raise ValueError(f"max_iter must be >= 1, got {self.max_iter}")
 
-    def _march(
-        self,
-        prob: _Problem,
-        memory: _Memory,
-        base: Callable[[int, FloatArray], FloatArray],
-        gamma: FloatArray,
-        store_y: bool,
-    ) -> _Outcome:
-        """:func:`_run_implicit` with this method's Newton parameters."""
-        return _run_implicit(prob, memory, base, gamma, self.tol, self.max_iter, store_y)
-
 
 def _kernel_memory(prob: _Problem, kernels: Callable[[float, int], FloatArray]) -> _Memory:
     """History sums against ``kernels(alpha, N + 1)`` (one row or several) per order."""
-    size = prob.n_steps + 1
-    groups = [(idx, np.atleast_2d(kernels(a, size))) for a, idx in prob.groups()]
-    return _Memory(groups, prob.n, prob.n_steps)
+    groups = []
+    for a, idx in prob.groups():
+        cols = (idx[:, None] * prob.k + np.arange(prob.k)[None, :]).reshape(-1)
+        groups.append((cols.astype(np.int64), np.atleast_2d(kernels(a, prob.size))))
+    return _Memory(groups, prob.n_cols, prob.n_steps)
 
 
 def _failed(prob: _Problem, y: FloatArray, n: int, exc: _StepFailure) -> _Outcome:
-    """Outcome for a failure while computing step n: keep steps 0..n-1 (and y0)."""
+    """Outcome for a failure while computing step n: keep steps 0..n-1 (and y0).
+
+    ``y`` is time-major, shape (N + 1, n_cols).
+    """
     return _Outcome(
-        y[:, : max(n, 1)].copy(), False, f"step {n} (t = {prob.t[n]:.6g}) failed: {exc}"
+        y[: max(n, 1)].T.copy(), False, f"step {n} (t = {prob.t[n]:.6g}) failed: {exc}"
     )
 
 
@@ -291,42 +321,3 @@ def _group_arrays(
     for a, idx in prob.groups():
         out[idx] = make(a, prob.n_steps + 1)
     return out
-
-
-def _run_implicit(
-    prob: _Problem,
-    memory: Any,
-    base: Callable[[int, FloatArray], FloatArray],
-    gamma: FloatArray,
-    tol: float,
-    max_iter: int,
-    store_y: bool,
-) -> _Outcome:
-    """March y_n = R_n + gamma f(t_n, y_n), R_n = base(n, history sums), n = 1..N.
-
-    ``memory`` stores f_n (or y_n when ``store_y``); the Newton initial guess is
-    the explicit value R_n + gamma f_{n-1}.
-    """
-    n_steps = prob.n_steps
-    y = np.empty((prob.n, n_steps + 1))
-    y[:, 0] = prob.y0[:, 0]
-    newton = _Newton(prob, gamma, tol, max_iter)
-    t = prob.t
-    try:
-        f_prev = prob.f(float(t[0]), y[:, 0].copy())
-    except _StepFailure as exc:
-        return _failed(prob, y, 0, exc)
-    memory.push(0, y[:, 0] if store_y else f_prev)
-    for n in range(1, n_steps + 1):
-        tn = float(t[n])
-        try:
-            rhs = base(n, memory.sums(n))
-            guess = rhs + gamma * f_prev
-            f_guess = prob.f(tn, guess)
-            yn, fn = newton.solve(tn, rhs, guess, f_guess)
-        except _StepFailure as exc:
-            return _failed(prob, y, n, exc)
-        y[:, n] = yn
-        memory.push(n, yn if store_y else fn)
-        f_prev = fn
-    return _Outcome(y, True, "The solver reached the end of the interval.")

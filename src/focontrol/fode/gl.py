@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from .._typing import FloatArray
 from ..special.weights import gl_weights
 from ._base import _kernel_memory, _NewtonMethod, _Outcome, _Problem
+from ._stepper import march_implicit
 
 __all__ = [
     "GL",
@@ -51,10 +52,11 @@ class GL(_NewtonMethod):
     def _solve(self, prob: _Problem) -> _Outcome:
         memory = _kernel_memory(prob, lambda a, m: gl_weights(-a, m))
         taylor = prob.taylor()
-        h_a = prob.h_alpha
+        h_a = prob.columns(prob.h_alpha)
 
-        def base(n: int, sums: FloatArray) -> FloatArray:
-            out: FloatArray = taylor[:, n] + h_a * sums[0]
-            return out
+        def offsets(f0: FloatArray) -> list[FloatArray]:
+            return [taylor]
 
-        return self._march(prob, memory, base, h_a, store_y=False)
+        return march_implicit(
+            prob, memory, offsets, h_a, h_a, self.tol, self.max_iter, store_y=False
+        )

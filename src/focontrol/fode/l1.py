@@ -19,6 +19,7 @@ import numpy as np
 
 from .._typing import FloatArray
 from ._base import _group_arrays, _kernel_memory, _NewtonMethod, _Outcome, _Problem
+from ._stepper import march_implicit
 from ._weights import l1_weights
 
 __all__ = [
@@ -67,12 +68,14 @@ class L1(_NewtonMethod):
 
     def _solve(self, prob: _Problem) -> _Outcome:
         memory = _kernel_memory(prob, lambda a, m: l1_weights(a, m)[1])
-        bcoef = _group_arrays(prob, lambda a, m: l1_weights(a, m)[0])
-        y0 = prob.y0[:, 0].copy()
-        gamma = np.array([math.gamma(2.0 - a) for a in prob.alpha]) * prob.h_alpha
+        bcoef = prob.columns(_group_arrays(prob, lambda a, m: l1_weights(a, m)[0]))
+        start = bcoef * prob.y0_cols()
+        gamma = prob.columns(np.array([math.gamma(2.0 - a) for a in prob.alpha]) * prob.h_alpha)
 
-        def base(n: int, sums: FloatArray) -> FloatArray:
-            out: FloatArray = bcoef[:, n] * y0 - sums[0]
-            return out
+        def offsets(f0: FloatArray) -> list[FloatArray]:
+            return [start]
 
-        return self._march(prob, memory, base, gamma, store_y=True)
+        return march_implicit(
+            prob, memory, offsets, np.full(prob.n_cols, -1.0), gamma, self.tol, self.max_iter,
+            store_y=True,
+        )

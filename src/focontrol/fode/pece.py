@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._typing import FloatArray
-from ._base import FodeMethod, _failed, _kernel_memory, _Outcome, _Problem, _StepFailure
+from ._base import FodeMethod, _kernel_memory, _Outcome, _Problem
+from ._stepper import march_pece
 from ._weights import rectangle_weights, trapezoid_weights
 from .product_integration import _trapezoid_start_terms
 
@@ -66,36 +67,16 @@ class PECE(FodeMethod):
         return min(2.0, 1.0 + self.corrector_iterations * alpha)
 
     def _solve(self, prob: _Problem) -> _Outcome:
-        size = prob.n_steps + 1
         memory = _kernel_memory(
             prob, lambda a, m: np.vstack([rectangle_weights(a, m), trapezoid_weights(a, m)])
         )
         corr, a0 = _trapezoid_start_terms(prob)
         taylor = prob.taylor()
-        h_a = prob.h_alpha
-        gamma = h_a * a0
-        t = prob.t
-        y = np.empty((prob.n, size))
-        y[:, 0] = prob.y0[:, 0]
-        try:
-            f0 = prob.f(float(t[0]), y[:, 0].copy())
-        except _StepFailure as exc:
-            return _failed(prob, y, 0, exc)
-        memory.push(0, f0)
-        mu = self.corrector_iterations
-        for n in range(1, size):
-            tn = float(t[n])
-            sums = memory.sums(n)
-            yn: FloatArray = taylor[:, n] + h_a * sums[0]
-            base = taylor[:, n] + h_a * (sums[1] + corr[:, n] * f0)
-            try:
-                for _ in range(mu):
-                    yn = base + gamma * prob.f(tn, yn)
-                if not np.all(np.isfinite(yn)):
-                    raise _StepFailure("the solution is not finite")
-                fn = prob.f(tn, yn)
-            except _StepFailure as exc:
-                return _failed(prob, y, n, exc)
-            y[:, n] = yn
-            memory.push(n, fn)
-        return _Outcome(y, True, "The solver reached the end of the interval.")
+        h_a = prob.columns(prob.h_alpha)
+
+        def offsets(f0: FloatArray) -> list[FloatArray]:
+            return [taylor, taylor + h_a * corr * f0]
+
+        return march_pece(
+            prob, memory, offsets, [h_a, h_a], h_a * a0, self.corrector_iterations
+        )

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 from .._typing import FloatArray
 from ._base import _group_arrays, _kernel_memory, _NewtonMethod, _Outcome, _Problem
+from ._stepper import march_implicit
 from ._weights import trapezoid_start, trapezoid_weights
 
 __all__ = [
@@ -57,23 +58,23 @@ class PITrapz(_NewtonMethod):
         memory = _kernel_memory(prob, trapezoid_weights)
         corr, a0 = _trapezoid_start_terms(prob)
         taylor = prob.taylor()
-        h_a = prob.h_alpha
-        signal = memory.signal  # signal[:, 0] = f_0 once step 0 is stored
+        h_a = prob.columns(prob.h_alpha)
 
-        def base(n: int, sums: FloatArray) -> FloatArray:
-            out: FloatArray = taylor[:, n] + h_a * (sums[0] + corr[:, n] * signal[:, 0])
-            return out
+        def offsets(f0: FloatArray) -> list[FloatArray]:
+            return [taylor + h_a * corr * f0]
 
-        return self._march(prob, memory, base, h_a * a0, store_y=False)
+        return march_implicit(
+            prob, memory, offsets, h_a, h_a * a0, self.tol, self.max_iter, store_y=False
+        )
 
 
 def _trapezoid_start_terms(prob: _Problem) -> tuple[FloatArray, FloatArray]:
     """Product-trapezoid terms shared with PECE's corrector.
 
-    Returns ``corr`` (n, N + 1), the extra weight of f_0 at step n (its weight
-    is :func:`trapezoid_start`; the memory sum already counts a_n f_0), and
-    ``a0`` (n,), the weight of the implicit term f_n.
+    Returns ``corr`` (N + 1, n_cols), the extra weight of f_0 at step n (its
+    weight is :func:`trapezoid_start`; the memory sum already counts a_n f_0),
+    and ``a0`` (n_cols,), the weight of the implicit term f_n.
     """
     corr = _group_arrays(prob, lambda a, m: trapezoid_start(a, m) - trapezoid_weights(a, m))
     a0 = _group_arrays(prob, lambda a, m: trapezoid_weights(a, 1))[:, 0]
-    return corr, a0
+    return prob.columns(corr), prob.columns(a0)

@@ -129,6 +129,24 @@ def _validate_orders_and_y0(alpha: Any, y0: Any) -> tuple[FloatArray, FloatArray
     return a, y
 
 
+def _validate_ensemble(alpha: Any, y0: Any) -> tuple[FloatArray, FloatArray]:
+    """Return alpha (n,) and y0 (n, m, k) for ``vectorized=True``."""
+    y = as_float_array("y0", y0, ndim=None)
+    if y.ndim not in (2, 3) or y.shape[-1] == 0:
+        raise ValueError(
+            "with vectorized=True, y0 must have shape (n, k) or (n, m, k) "
+            f"(k ensemble members), got shape {y.shape}"
+        )
+    if y.ndim == 2:
+        a, first = _validate_orders_and_y0(alpha, y[:, 0])
+        full = np.zeros((*first.shape, y.shape[1]))
+        full[:, 0, :] = y
+        return a, full
+    members = [_validate_orders_and_y0(alpha, y[:, :, j])[1] for j in range(y.shape[2])]
+    a = _validate_orders_and_y0(alpha, y[:, :, 0])[0]
+    return a, np.stack(members, axis=2)
+
+
 def solve_fode(
     fun: RhsFunction,
     t_span: tuple[float, float],
@@ -138,6 +156,7 @@ def solve_fode(
     h: float,
     method: str | FodeMethod = "pi-trapz",
     jac: Callable[[float, FloatArray], ArrayLike] | None = None,
+    vectorized: bool = False,
 ) -> FodeResult:
     """Solve a Caputo FODE system D^alpha_i y_i = f_i(t, y).
 
@@ -166,15 +185,35 @@ def solve_fode(
         Grünwald–Letnikov, order 1 (``GL``). A method instance sets options.
     jac : callable, optional
         ``jac(t, y) -> (n, n)`` Jacobian df/dy for the implicit methods;
-        forward differences when omitted. Ignored by "pece".
+        forward differences when omitted. Ignored by "pece". It is evaluated
+        only when the Newton iteration matrix is refreshed (at the first step
+        and when the iteration stalls), so it costs nothing per step.
+    vectorized : bool, default False
+        Solve an ensemble of k problems (initial conditions or parameters) at
+        once. ``y0`` then has shape (n, k) (or (n, m, k) with initial
+        derivatives), column j holding member j; ``fun(t, y)`` receives y of
+        shape (n, k) and returns shape (n, k); ``jac(t, y)`` returns shape
+        (n, n, k) (or (n, n) when shared). Every member gets exactly the
+        steps of its own solve (each Newton iteration runs until every member
+        has converged), and the per-step cost of the loop is paid once for
+        the whole ensemble. Parameters that differ between members are
+        arrays of shape (k,) inside ``fun``. A failure of any member stops
+        the whole ensemble at that step.
 
     Returns
     -------
     FodeResult
-        ``t`` (N + 1,), ``y`` (n, N + 1), ``method``, ``success``,
-        ``message``, ``nfev``. A Newton failure or a non-finite value of fun
+        ``t`` (N + 1,), ``y`` (n, N + 1) (``(n, k, N + 1)`` with
+        ``vectorized=True``), ``method``, ``success``, ``message``, ``nfev``
+        (calls of ``fun``). A Newton failure or a non-finite value of fun
         gives ``success=False`` with the failing step in ``message`` and the
-        solution up to the step before it.
+        solution up to the step before it. So does a ``"pece"`` run whose
+        step lies outside the method's stability region: when |y| has grown
+        far beyond the problem's initial scale while predictor and corrector
+        disagree by a sizeable fraction of it (a spurious mode of the
+        explicit method, e.g. D^0.4 y = -10 y at h^0.4 * 10 > 1.2), the run
+        stops with a message saying so. A solution that genuinely grows and
+        is resolved by the grid (D^0.5 y = y) is not affected.
 
     Raises
     ------
@@ -186,6 +225,14 @@ def solve_fode(
 
     Notes
     -----
+    Per step the loop runs only ``fun``, a dot product of fewer than 16
+    history terms and the Newton update: the far part of every history sum
+    is added in blocks (dense products for short blocks, FFT convolutions
+    for long ones). Systems with n <= 8 are stepped on Python floats, so
+    the overhead per step is a few microseconds besides ``fun`` itself
+    (measured in BENCHMARKS.md); with ``vectorized=True`` it is shared by
+    the k members of the ensemble.
+
     The orders are those for a twice continuously differentiable
     D^alpha y(t) = f(t, y(t)); when it behaves like t^alpha at t0 (e.g.
     y = E_alpha(lambda t^alpha)) the product-integration orders drop to
@@ -217,6 +264,8 @@ def solve_fode(
         raise TypeError(f"fun must be callable, got {type(fun).__name__}")
     if jac is not None and not callable(jac):
         raise TypeError(f"jac must be callable or None, got {type(jac).__name__}")
+    if not isinstance(vectorized, (bool, np.bool_)):
+        raise TypeError(f"vectorized must be True or False, got {vectorized!r}")
     m = _resolve_method(method)
     span = as_float_array("t_span", t_span)
     if span.shape != (2,):
@@ -228,15 +277,19 @@ def solve_fode(
     step = check_real("h", h, gt=0.0)
     if step > width * (1.0 + 1e-12):
         raise ValueError(f"h must be <= tf - t0 = {width:g}, got {step:g}")
-    a, y_init = _validate_orders_and_y0(alpha, y0)
+    if vectorized:
+        a, y_init = _validate_ensemble(alpha, y0)
+    else:
+        a, y_init = _validate_orders_and_y0(alpha, y0)
     m._check_alpha(a)
     n_steps = max(1, math.ceil(width / step * (1.0 - 1e-12)))
-    prob = _Problem(fun, t0, width / n_steps, n_steps, y_init, a, jac)
+    prob = _Problem(fun, t0, width / n_steps, n_steps, y_init, a, jac, bool(vectorized))
     out = m._solve(prob)
     k = out.y.shape[1]
+    y_out = out.y.reshape(prob.n, prob.k, k) if vectorized else out.y
     return FodeResult(
         t=prob.t[:k].copy(),
-        y=out.y,
+        y=y_out,
         method=m.name,
         success=out.success,
         message=out.message,

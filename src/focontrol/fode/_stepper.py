@@ -1,0 +1,610 @@
+"""Time-stepping loops shared by the FODE methods (private).
+
+Every method of :func:`focontrol.solve_fode` is a march over the grid in which
+step n needs history sums S_n^(r) = sum_{j<n} k^(r)_{n-j} s_j of a stored
+signal s (f values, or y values for L1) and a value
+
+    v^(r)_n = O^(r)_n + c^(r) * S_n^(r)
+
+(``offsets`` O, ``scales`` c; e.g. the Taylor term plus h^alpha times the
+memory). PECE predicts with kernel 0 and corrects with kernel 1; the implicit
+methods solve y_n = v_n + gamma f(t_n, y_n) by simplified Newton.
+
+The far field of the sums comes in blocks from :class:`._history._Memory`;
+per step only the user's f, a dot product over the current leaf (fewer than
+``_BLOCK`` terms) and the Newton update remain. Small systems (n <= 8, no
+ensemble) run that per-step path on Python floats, which avoids numpy's call
+overhead on tiny arrays (about 1 us per operation); ensembles (``vectorized``)
+and larger systems run it on arrays of shape (n, k).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from operator import mul
+from typing import Any
+
+import numpy as np
+
+from .._typing import FloatArray
+from ._base import _SQRT_EPS, _failed, _Outcome, _Problem, _StepFailure
+from ._growth import _GrowthMonitor
+from ._history import _BLOCK, _Memory
+
+__all__: list[str] = []
+
+#: Offsets O^(r) of every kernel, shape (N + 1, n_cols), from f(t0, y0) per column.
+Offsets = Callable[[FloatArray], list[FloatArray]]
+
+_DONE = "The solver reached the end of the interval."
+
+
+def _finite(values: list[float]) -> bool:
+    total = sum(values)
+    return total - total == 0.0 or all(math.isfinite(v) for v in values)
+
+
+def _stop(prob: _Problem, y: FloatArray, n: int, message: str) -> _Outcome:
+    """Outcome for a run stopped after step n (steps 0..n kept)."""
+    return _Outcome(
+        y[: n + 1].T.copy(), False, f"stopped at step {n} (t = {prob.t[n]:.6g}): {message}"
+    )
+
+
+def _monitor(prob: _Problem) -> _GrowthMonitor:
+    scale = float(np.max(np.abs(prob.taylor()))) if prob.size else 0.0
+    return _GrowthMonitor(max(scale, float(np.max(np.abs(prob.y0)))), float(np.max(prob.h_alpha)))
+
+
+# --- predictor-corrector -------------------------------------------------------
+
+
+def march_pece(
+    prob: _Problem, memory: _Memory, offsets: Offsets, scales: list[FloatArray],
+    gamma: FloatArray, mu: int,
+) -> _Outcome:
+    """PECE: predictor v^(0)_n, then mu sweeps y = v^(1)_n + gamma f(t_n, y)."""
+    if prob.use_lists and prob.n == 1:
+        return _pece_scalar(prob, memory, offsets, scales, gamma, mu)
+    if prob.use_lists:
+        return _pece_lists(prob, memory, offsets, scales, gamma, mu)
+    return _pece_arrays(prob, memory, offsets, scales, gamma, mu)
+
+
+def _pece_scalar(
+    prob: _Problem, memory: _Memory, offsets: Offsets, scales: list[FloatArray],
+    gamma: FloatArray, mu: int,
+) -> _Outcome:
+    size = prob.size
+    f = prob.scalar_rhs()
+    y = np.empty((size, 1))
+    y0 = float(prob.y0_cols()[0])
+    y[0, 0] = y0
+    t_all = prob.t
+    try:
+        f0 = f(float(t_all[0]), y0)
+    except _StepFailure as exc:
+        return _failed(prob, y, 0, exc)
+    off_p, off_c = offsets(np.array([f0]))
+    (near,) = memory.near_lists()
+    kp, kc = near
+    sp, sc, g = float(scales[0][0]), float(scales[1][0]), float(gamma[0])
+    far, signal = memory.far, memory.signal
+    monitor = _monitor(prob)
+    # fun inlined (as in Problem.scalar_rhs): this loop is the hot path of n = 1
+    fun, array, ndarray, value = prob._fun, np.array, np.ndarray, prob.scalar_value
+    fsum, fmap, fmul = sum, map, mul
+    yp = fp = yn = fn = 0.0
+    for a in range(0, size, _BLOCK):
+        b = min(a + _BLOCK, size)
+        tl = t_all[a:b].tolist()
+        fpl, fcl = far[a:b, 0, 0].tolist(), far[a:b, 1, 0].tolist()
+        opl, ocl = off_p[a:b, 0].tolist(), off_c[a:b, 0].tolist()
+        cur: list[float] = []
+        ys: list[float] = []
+        d0 = 0
+        if a == 0:
+            cur.append(f0)
+            ys.append(y0)
+            d0 = 1
+        d = d0
+        push_y, push_f = ys.append, cur.append
+        try:
+            for d in range(d0, b - a):
+                tn = tl[d]
+                yp = opl[d] + sp * (fpl[d] + fsum(fmap(fmul, kp[d], cur)))
+                base = ocl[d] + sc * (fcl[d] + fsum(fmap(fmul, kc[d], cur)))
+                out = fun(tn, array([yp]))
+                r = out.item() if type(out) is ndarray and out.size == 1 else None
+                fp = r if type(r) is float and r - r == 0.0 else value(out, r)
+                yn = base + g * fp
+                if mu > 1:
+                    for _ in range(mu - 1):
+                        yn = base + g * f(tn, yn)
+                if yn - yn != 0.0:
+                    raise _StepFailure("the solution is not finite")
+                out = fun(tn, array([yn]))
+                r = out.item() if type(out) is ndarray and out.size == 1 else None
+                fn = r if type(r) is float and r - r == 0.0 else value(out, r)
+                push_y(yn)
+                push_f(fn)
+        except _StepFailure as exc:
+            prob.nfev += (len(ys) - d0) * 2 + 1  # the failing step made at least one call
+
+            y[a : a + len(ys), 0] = ys
+            return _failed(prob, y, a + d, exc)
+        prob.nfev += (b - a - d0) * 2
+        y[a:b, 0] = ys
+        signal[a:b, 0] = cur
+        memory.close_leaf(b)
+        if monitor.leaf(max(map(abs, ys))):
+            msg = monitor.verdict(
+                np.array([yp]), np.array([yn]), np.array([fp]), np.array([fn])
+            )
+            if msg is not None:
+                return _stop(prob, y, b - 1, msg)
+    return _Outcome(y.T.copy(), True, _DONE)
+
+
+def _pece_lists(
+    prob: _Problem, memory: _Memory, offsets: Offsets, scales: list[FloatArray],
+    gamma: FloatArray, mu: int,
+) -> _Outcome:
+    n, size = prob.n, prob.size
+    cols = range(n)
+    f = prob.list_rhs()
+    y = np.empty((size, n))
+    y0 = prob.y0_cols().tolist()
+    y[0] = y0
+    t_all = prob.t
+    try:
+        f0 = f(float(t_all[0]), y0)
+    except _StepFailure as exc:
+        return _failed(prob, y, 0, exc)
+    off_p, off_c = offsets(np.array(f0))
+    near = memory.near_lists()
+    sp, sc = scales[0].tolist(), scales[1].tolist()
+    g = gamma.tolist()
+    far, signal = memory.far, memory.signal
+    monitor = _monitor(prob)
+    yp: list[float] = y0
+    fp: list[float] = f0
+    yn, fn = y0, f0
+    for a in range(0, size, _BLOCK):
+        b = min(a + _BLOCK, size)
+        tl = t_all[a:b].tolist()
+        fl = far[a:b].transpose(2, 1, 0).tolist()  # [c][r][d]
+        opl, ocl = off_p[a:b].T.tolist(), off_c[a:b].T.tolist()
+        cur: list[list[float]] = [[] for _ in cols]
+        rows: list[list[float]] = []
+        d0 = 0
+        if a == 0:
+            for c in cols:
+                cur[c].append(f0[c])
+            rows.append(y0)
+            d0 = 1
+        d = d0
+        try:
+            for d in range(d0, b - a):
+                tn = tl[d]
+                yp = [0.0] * n
+                base = [0.0] * n
+                for c in cols:
+                    cc, kk, ff = cur[c], near[c], fl[c]
+                    yp[c] = opl[c][d] + sp[c] * (ff[0][d] + sum(map(mul, kk[0][d], cc)))
+                    base[c] = ocl[c][d] + sc[c] * (ff[1][d] + sum(map(mul, kk[1][d], cc)))
+                fp = f(tn, yp)
+                yn = [base[c] + g[c] * fp[c] for c in cols]
+                for _ in range(mu - 1):
+                    fy = f(tn, yn)
+                    yn = [base[c] + g[c] * fy[c] for c in cols]
+                if not _finite(yn):
+                    raise _StepFailure("the solution is not finite")
+                fn = f(tn, yn)
+                rows.append(yn)
+                for c in cols:
+                    cur[c].append(fn[c])
+        except _StepFailure as exc:
+            y[a : a + len(rows)] = rows
+            return _failed(prob, y, a + d, exc)
+        y[a:b] = rows
+        signal[a:b] = np.array(cur).T
+        memory.close_leaf(b)
+        if monitor.leaf(float(np.max(np.abs(y[a:b])))):
+            msg = monitor.verdict(np.array(yp), np.array(yn), np.array(fp), np.array(fn))
+            if msg is not None:
+                return _stop(prob, y, b - 1, msg)
+    return _Outcome(y.T.copy(), True, _DONE)
+
+
+def _pece_arrays(
+    prob: _Problem, memory: _Memory, offsets: Offsets, scales: list[FloatArray],
+    gamma: FloatArray, mu: int,
+) -> _Outcome:
+    n, k, size = prob.n, prob.k, prob.size
+    y = np.empty((size, prob.n_cols))
+    y[0] = prob.y0_cols()
+    t_all = prob.t
+    try:
+        f0 = prob.f_array(float(t_all[0]), y[0].reshape(n, k))
+    except _StepFailure as exc:
+        return _failed(prob, y, 0, exc)
+    memory.push(0, f0.reshape(-1))
+    off_p, off_c = offsets(f0.reshape(-1))
+    sp, sc = scales
+    g = gamma.reshape(n, k)
+    monitor = _monitor(prob)
+    for m in range(1, size):
+        tn = float(t_all[m])
+        sums = memory.sums(m)
+        yp = (off_p[m] + sp * sums[0]).reshape(n, k)
+        base = (off_c[m] + sc * sums[1]).reshape(n, k)
+        try:
+            yn = yp
+            fp = yp
+            for sweep in range(mu):
+                fy = prob.f_array(tn, yn)
+                if sweep == 0:
+                    fp = fy
+                yn = base + g * fy
+            if not np.all(np.isfinite(yn)):
+                raise _StepFailure("the solution is not finite")
+            fn = prob.f_array(tn, yn)
+        except _StepFailure as exc:
+            return _failed(prob, y, m, exc)
+        y[m] = yn.reshape(-1)
+        memory.push(m, fn.reshape(-1))
+        if (m + 1) % _BLOCK == 0 or m == size - 1:
+            a = (m // _BLOCK) * _BLOCK
+            if monitor.leaf(float(np.max(np.abs(y[a : m + 1])))):
+                msg = monitor.verdict(yp, yn, fp, fn)
+                if msg is not None:
+                    return _stop(prob, y, m, msg)
+    return _Outcome(y.T.copy(), True, _DONE)
+
+
+# --- implicit steps (simplified Newton) ------------------------------------------
+
+
+class _ScalarNewton:
+    """Solve y = R + gamma * f(t, y) for one equation on Python floats.
+
+    1 / (1 - gamma J) is kept between steps and refreshed only when the
+    iteration stalls (J from ``jac`` when given, else a forward difference).
+    The stopping rules are those of :class:`_ListNewton`.
+    """
+
+    def __init__(
+        self, prob: _Problem, f: Callable[[float, float], float], gamma: float, tol: float,
+        max_iter: int,
+    ) -> None:
+        self.prob = prob
+        self.f = f
+        self.gamma = gamma
+        self.tol = tol
+        self.max_iter = max_iter
+        self.inv = math.nan
+
+    def _factor(self, t: float, y: float, fy: float) -> None:
+        if self.prob.has_jac:
+            jac = float(self.prob._user_jac(t, np.array([y]))[0, 0, 0])
+        else:
+            dk = _SQRT_EPS * max(1.0, abs(y))
+            jac = (self.f(t, y + dk) - fy) / dk
+        den = 1.0 - self.gamma * jac
+        if den == 0.0 or not math.isfinite(1.0 / den):
+            raise _StepFailure("singular Newton matrix")
+        self.inv = 1.0 / den
+
+    def solve(self, t: float, rhs: float, y: float, fy: float) -> tuple[float, float]:
+        """Return (y, f(t, y)) solving the step equation; ``fy = f(t, y_guess)``."""
+        g, tol, f = self.gamma, self.tol, self.f
+        for attempt in range(2):
+            fresh = False
+            if self.inv != self.inv or attempt == 1:  # nan: no matrix yet
+                self._factor(t, y, fy)
+                fresh = True
+            inv = self.inv
+            prev = math.inf
+            for _ in range(self.max_iter):
+                dy = inv * (y - rhs - g * fy)
+                y -= dy
+                fy = f(t, y)
+                size = abs(dy)
+                scale = tol * (1.0 + abs(y))
+                if size <= scale:
+                    return y, fy
+                rate = size / prev  # 0 on the first iteration (prev = inf)
+                if 0.0 < rate < 1.0 and rate / (1.0 - rate) * size <= scale:
+                    return y, fy  # contraction estimate of the remaining error
+                if not size < math.inf or (rate > 0.5 and not fresh):
+                    break  # stalled with an old matrix: refresh it
+                prev = size
+            if fresh and attempt == 1:
+                break
+        raise _StepFailure(f"Newton iteration did not converge in {self.max_iter} iterations")
+
+
+class _ListNewton:
+    """Solve y = R + gamma * f(t, y) for a small system held as Python floats.
+
+    The inverse of the iteration matrix I - diag(gamma) J is kept between
+    steps and refreshed only when the iteration stalls (J from ``jac`` when
+    given, else forward differences): a user ``jac`` costs nothing per step.
+    Stops when the update is below ``tol * (1 + max|y|)``, directly or by the
+    contraction estimate rate / (1 - rate) * |update|.
+    """
+
+    def __init__(
+        self, prob: _Problem, f: Callable[[float, list[float]], list[float]],
+        gamma: list[float], tol: float, max_iter: int,
+    ) -> None:
+        self.prob = prob
+        self.f = f
+        self.gamma = gamma
+        self.tol = tol
+        self.max_iter = max_iter
+        self.inv: list[list[float]] | None = None
+
+    def _factor(self, t: float, y: list[float], fy: list[float]) -> None:
+        jac = self.prob.jac_list(t, y, fy)
+        mat = np.eye(self.prob.n) - np.array(self.gamma)[:, None] * jac
+        try:
+            inv = np.linalg.inv(mat)
+        except np.linalg.LinAlgError as exc:
+            raise _StepFailure("singular Newton matrix") from exc
+        if not np.all(np.isfinite(inv)):
+            raise _StepFailure("singular Newton matrix")
+        self.inv = inv.tolist()
+
+    def solve(
+        self, t: float, rhs: list[float], y: list[float], fy: list[float]
+    ) -> tuple[list[float], list[float]]:
+        """Return (y, f(t, y)) solving the step equation; ``fy = f(t, y_guess)``."""
+        g, cols = self.gamma, range(self.prob.n)
+        for attempt in range(2):
+            fresh = False
+            if self.inv is None or attempt == 1:
+                self._factor(t, y, fy)
+                fresh = True
+            inv = self.inv
+            assert inv is not None
+            prev = math.inf
+            for _ in range(self.max_iter):
+                res = [y[c] - rhs[c] - g[c] * fy[c] for c in cols]
+                dy = [sum(map(mul, row, res)) for row in inv]
+                y = [y[c] - dy[c] for c in cols]
+                fy = self.f(t, y)
+                size = max(map(abs, dy))
+                scale = self.tol * (1.0 + max(map(abs, y)))
+                if size <= scale:
+                    return y, fy
+                rate = size / prev  # 0 on the first iteration (prev = inf)
+                if 0.0 < rate < 1.0 and rate / (1.0 - rate) * size <= scale:
+                    return y, fy  # contraction estimate of the remaining error
+                if not size < math.inf or (rate > 0.5 and not fresh):
+                    break  # stalled with an old matrix: refresh it
+                prev = size
+            if fresh and attempt == 1:
+                break
+        raise _StepFailure(f"Newton iteration did not converge in {self.max_iter} iterations")
+
+
+class _ArrayNewton:
+    """Solve Y = R + gamma * f(t, Y) for Y of shape (n, k), member by member.
+
+    Same strategy as :class:`_ListNewton` with one iteration matrix per
+    ensemble member; the iteration stops when every member has converged.
+    """
+
+    def __init__(self, prob: _Problem, gamma: FloatArray, tol: float, max_iter: int) -> None:
+        self.prob = prob
+        self.gamma = gamma  # (n, k)
+        self.tol = tol
+        self.max_iter = max_iter
+        self.inv: FloatArray | None = None
+
+    def _factor(self, t: float, y: FloatArray, fy: FloatArray) -> None:
+        jac = self.prob.jac_array(t, y, fy)  # (k, n, n)
+        mat = np.eye(self.prob.n)[None] - self.gamma.T[:, :, None] * jac
+        try:
+            inv = np.linalg.inv(mat)
+        except np.linalg.LinAlgError as exc:
+            raise _StepFailure("singular Newton matrix") from exc
+        if not np.all(np.isfinite(inv)):
+            raise _StepFailure("singular Newton matrix")
+        self.inv = np.asarray(inv, dtype=np.float64)
+
+    def solve(
+        self, t: float, rhs: FloatArray, y: FloatArray, fy: FloatArray
+    ) -> tuple[FloatArray, FloatArray]:
+        """Return (Y, f(t, Y)) solving the step equation; ``fy = f(t, Y_guess)``."""
+        for attempt in range(2):
+            fresh = False
+            if self.inv is None or attempt == 1:
+                self._factor(t, y, fy)
+                fresh = True
+            inv = self.inv
+            assert inv is not None
+            prev = np.full(self.prob.k, math.inf)
+            for _ in range(self.max_iter):
+                res = y - rhs - self.gamma * fy
+                dy: FloatArray = np.einsum("jil,lj->ij", inv, res)
+                y = y - dy
+                fy = self.prob.f_array(t, y)
+                size = np.max(np.abs(dy), axis=0)
+                scale = self.tol * (1.0 + np.max(np.abs(y), axis=0))
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    rate = size / prev
+                    done = (size <= scale) | (
+                        (rate > 0.0) & (rate < 1.0) & (rate / (1.0 - rate) * size <= scale)
+                    )
+                if done.all():
+                    return y, fy
+                if not np.all(np.isfinite(size)):
+                    break
+                if not fresh and bool(np.any((rate > 0.5) & ~done)):
+                    break
+                prev = size
+            if fresh and attempt == 1:
+                break
+        raise _StepFailure(f"Newton iteration did not converge in {self.max_iter} iterations")
+
+
+def march_implicit(
+    prob: _Problem, memory: _Memory, offsets: Offsets, scale: FloatArray,
+    gamma: FloatArray, tol: float, max_iter: int, store_y: bool,
+) -> _Outcome:
+    """March y_n = v_n + gamma f(t_n, y_n), v_n = O_n + c S_n, n = 1..N.
+
+    ``memory`` stores f_n (or y_n when ``store_y``); the Newton initial guess
+    is the explicit value v_n + gamma f_{n-1}.
+    """
+    if prob.use_lists and prob.n == 1:
+        return _implicit_scalar(prob, memory, offsets, scale, gamma, tol, max_iter, store_y)
+    if prob.use_lists:
+        return _implicit_lists(prob, memory, offsets, scale, gamma, tol, max_iter, store_y)
+    return _implicit_arrays(prob, memory, offsets, scale, gamma, tol, max_iter, store_y)
+
+
+def _implicit_scalar(
+    prob: _Problem, memory: _Memory, offsets: Offsets, scale: FloatArray,
+    gamma: FloatArray, tol: float, max_iter: int, store_y: bool,
+) -> _Outcome:
+    size = prob.size
+    f = prob.scalar_rhs()
+    y = np.empty((size, 1))
+    y0 = float(prob.y0_cols()[0])
+    y[0, 0] = y0
+    t_all = prob.t
+    try:
+        f_prev = f(float(t_all[0]), y0)
+    except _StepFailure as exc:
+        return _failed(prob, y, 0, exc)
+    (off,) = offsets(np.array([f_prev]))
+    (near,) = memory.near_lists()
+    kern = near[0]
+    sv, g = float(scale[0]), float(gamma[0])
+    newton = _ScalarNewton(prob, f, g, tol, max_iter)
+    solve = newton.solve
+    fsum, fmap, fmul = sum, map, mul
+    far, signal = memory.far, memory.signal
+    first = y0 if store_y else f_prev
+    for a in range(0, size, _BLOCK):
+        b = min(a + _BLOCK, size)
+        tl = t_all[a:b].tolist()
+        fl = far[a:b, 0, 0].tolist()
+        ol = off[a:b, 0].tolist()
+        cur: list[float] = []
+        ys: list[float] = []
+        d0 = 0
+        if a == 0:
+            cur.append(first)
+            ys.append(y0)
+            d0 = 1
+        d = d0
+        try:
+            for d in range(d0, b - a):
+                tn = tl[d]
+                rhs = ol[d] + sv * (fl[d] + fsum(fmap(fmul, kern[d], cur)))
+                guess = rhs + g * f_prev
+                yn, f_prev = solve(tn, rhs, guess, f(tn, guess))
+                ys.append(yn)
+                cur.append(yn if store_y else f_prev)
+        except _StepFailure as exc:
+            y[a : a + len(ys), 0] = ys
+            return _failed(prob, y, a + d, exc)
+        y[a:b, 0] = ys
+        signal[a:b, 0] = cur
+        memory.close_leaf(b)
+    return _Outcome(y.T.copy(), True, _DONE)
+
+
+def _implicit_lists(
+    prob: _Problem, memory: _Memory, offsets: Offsets, scale: FloatArray,
+    gamma: FloatArray, tol: float, max_iter: int, store_y: bool,
+) -> _Outcome:
+    n, size = prob.n, prob.size
+    cols = range(n)
+    f = prob.list_rhs()
+    y = np.empty((size, n))
+    y0 = prob.y0_cols().tolist()
+    y[0] = y0
+    t_all = prob.t
+    try:
+        f_prev = f(float(t_all[0]), y0)
+    except _StepFailure as exc:
+        return _failed(prob, y, 0, exc)
+    (off,) = offsets(np.array(f_prev))
+    near = [kk[0] for kk in memory.near_lists()]
+    sv = scale.tolist()
+    g = gamma.tolist()
+    newton = _ListNewton(prob, f, g, tol, max_iter)
+    far, signal = memory.far, memory.signal
+    first = y0 if store_y else f_prev
+    for a in range(0, size, _BLOCK):
+        b = min(a + _BLOCK, size)
+        tl = t_all[a:b].tolist()
+        fl = far[a:b, 0].T.tolist()
+        ol = off[a:b].T.tolist()
+        cur: list[list[float]] = [[] for _ in cols]
+        rows: list[list[float]] = []
+        d0 = 0
+        if a == 0:
+            for c in cols:
+                cur[c].append(first[c])
+            rows.append(y0)
+            d0 = 1
+        d = d0
+        try:
+            for d in range(d0, b - a):
+                tn = tl[d]
+                rhs = [
+                    ol[c][d] + sv[c] * (fl[c][d] + sum(map(mul, near[c][d], cur[c])))
+                    for c in cols
+                ]
+                guess = [rhs[c] + g[c] * f_prev[c] for c in cols]
+                yn, f_prev = newton.solve(tn, rhs, guess, f(tn, guess))
+                rows.append(yn)
+                stored = yn if store_y else f_prev
+                for c in cols:
+                    cur[c].append(stored[c])
+        except _StepFailure as exc:
+            y[a : a + len(rows)] = rows
+            return _failed(prob, y, a + d, exc)
+        y[a:b] = rows
+        signal[a:b] = np.array(cur).T
+        memory.close_leaf(b)
+    return _Outcome(y.T.copy(), True, _DONE)
+
+
+def _implicit_arrays(
+    prob: _Problem, memory: _Memory, offsets: Offsets, scale: FloatArray,
+    gamma: FloatArray, tol: float, max_iter: int, store_y: bool,
+) -> _Outcome:
+    n, k, size = prob.n, prob.k, prob.size
+    y = np.empty((size, prob.n_cols))
+    y[0] = prob.y0_cols()
+    t_all = prob.t
+    try:
+        f_prev: Any = prob.f_array(float(t_all[0]), y[0].reshape(n, k))
+    except _StepFailure as exc:
+        return _failed(prob, y, 0, exc)
+    memory.push(0, y[0] if store_y else f_prev.reshape(-1))
+    (off,) = offsets(f_prev.reshape(-1))
+    g = gamma.reshape(n, k)
+    newton = _ArrayNewton(prob, g, tol, max_iter)
+    for m in range(1, size):
+        tn = float(t_all[m])
+        rhs = (off[m] + scale * memory.sums(m)[0]).reshape(n, k)
+        try:
+            guess = rhs + g * f_prev
+            f_guess = prob.f_array(tn, guess)
+            yn, fn = newton.solve(tn, rhs, guess, f_guess)
+        except _StepFailure as exc:
+            return _failed(prob, y, m, exc)
+        y[m] = yn.reshape(-1)
+        memory.push(m, y[m] if store_y else fn.reshape(-1))
+        f_prev = fn
+    return _Outcome(y.T.copy(), True, _DONE)
