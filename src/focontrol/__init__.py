@@ -67,6 +67,7 @@ _LAZY: dict[str, tuple[str, ...]] = {
         "root_locus",
         "stability",
         "stability_margins",
+        "step_info",
         "step_response",
     ),
     "approx": (
@@ -150,6 +151,7 @@ if TYPE_CHECKING:
         root_locus,
         stability,
         stability_margins,
+        step_info,
         step_response,
     )
     from .approx import (

@@ -169,3 +169,28 @@ def test_ml_response_rejects_kind_and_timepts() -> None:
         ml_response(G, [-1.0])
     with pytest.raises(ValueError, match="timepts must contain only finite"):
         ml_response(G, [np.nan])
+
+
+@pytest.mark.parametrize(
+    ("model", "value"),
+    [
+        pytest.param("1/(0.8s^2.2 + 0.5s^0.9 + 1)", 0.0, id="relorder-2.2-q0.1"),
+        pytest.param("1/(s^2.2 + s^0.1 + 1)", 0.0, id="relorder-2.2"),
+        pytest.param("1/(s^0.5 + 1)^3", 0.0, id="relorder-1.5-repeated"),
+        pytest.param("(s^0.5 + 1)/(s^1.5 + 0.5s^0.5 + 1)", 1.0, id="relorder-1"),
+        pytest.param("(3s^0.2 + 2)/(2s^1.2 + 1)", 1.5, id="relorder-1-q0.2"),
+        pytest.param("1/(s^0.5 + 1)", math.inf, id="relorder-0.5"),
+        pytest.param("-1/(s^0.5 + 1)^2 - 1/(s^0.3 + 2)", -math.inf, id="relorder-0.3"),
+    ],
+)
+def test_ml_response_impulse_value_at_zero(model: str, value: float) -> None:
+    # issue 10 item 2: g(0+) = kappa t^(rho-1)/Gamma(rho) at 0: 0 for relative
+    # order rho > 1, kappa for rho = 1, +-inf below; the cancelling singular
+    # terms of the partial fractions must not leave inf behind
+    G = foc.fotf(model)
+    y = ml_response(G, [0.0, 1e-12], kind="impulse")
+    if math.isfinite(value):
+        assert y[0] == pytest.approx(value, rel=1e-12, abs=1e-300)
+        assert y[1] == pytest.approx(value, abs=0.01)  # continuous from the right
+    else:
+        assert y[0] == value

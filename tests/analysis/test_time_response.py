@@ -123,7 +123,7 @@ def test_step_response_default_grid_from_slowest_pole() -> None:
 def test_step_response_gl_equals_plain_recursion(model, a, na, b, nb) -> None:
     h = 0.01
     t = np.arange(600) * h
-    y = foc.step_response(foc.fotf(model), t, method="gl").outputs
+    y = foc.step_response(foc.fotf(model), t, method="gl", order=1).outputs
     ref = _plain_gl(a, na, b, nb, np.ones(t.size), h)
     assert np.max(np.abs(y - ref)) <= 1e-10 * np.max(np.abs(ref))
 
@@ -136,7 +136,7 @@ def test_step_response_gl_and_fode_sol_loop_differ_by_o_h() -> None:
     hs, diffs = [], []
     for h in (0.04, 0.02, 0.01):
         t = np.arange(round(4 / h) + 1) * h
-        y = foc.step_response(G, t, method="gl").outputs
+        y = foc.step_response(G, t, method="gl", order=1).outputs
         fom = _fomcon_gl([0.8, 0.5, 1], [2.2, 0.9, 0], [1], [0], np.ones(t.size), h)
         hs.append(h)
         diffs.append(np.max(np.abs(y - fom)))
@@ -156,7 +156,7 @@ def test_forced_response_gl_equals_plain_recursion_random_input() -> None:
 def test_forced_response_first_sample_counts() -> None:
     G = foc.fotf("1/(s^0.7 + 2)")
     t = _grid(2.0, 201)
-    ys = foc.step_response(G, t, method="gl").outputs
+    ys = foc.step_response(G, t, method="gl", order=1).outputs
     yf = foc.forced_response(G, t, np.ones(t.size)).outputs
     np.testing.assert_allclose(yf, ys, rtol=1e-12, atol=1e-14)
     # dropping u_0 (what fode_sol does) changes the response by O(h^alpha)
@@ -350,7 +350,7 @@ def test_step_response_foss_matches_fotf_and_mimo_shape() -> None:
     A = np.array([[-1.0, 0.5], [0.0, -2.0]])
     C = np.array([[1.0, 0.0], [1.0, 1.0], [0.0, 2.0]])
     mimo = foc.FOSS(A, np.eye(2), C, np.zeros((3, 2)), 0.6)
-    r = foc.step_response(mimo, t, method="gl")
+    r = foc.step_response(mimo, t, method="gl", order=1)
     assert r.outputs.shape == (3, 2, t.size)
     r2 = foc.forced_response(mimo, t, np.vstack([np.ones(t.size), np.zeros(t.size)]), method="gl")
     np.testing.assert_allclose(r2.outputs, r.outputs[:, 0, :], atol=1e-12)
@@ -415,14 +415,19 @@ def test_forced_response_foss_with_initial_state_is_sum() -> None:
 # ---------------------------------------------------------------- bad input
 def test_step_response_rejects_timepts() -> None:
     G = foc.fotf("1/(s + 1)")
-    with pytest.raises(ValueError, match="timepts must be uniformly spaced"):
-        foc.step_response(G, [0.0, 0.1, 0.3])
-    with pytest.raises(ValueError, match="timepts must be increasing"):
+    with pytest.raises(ValueError, match="timepts must be increasing times >= 0"):
         foc.step_response(G, [0.0, -0.1, -0.2])
-    with pytest.raises(ValueError, match="timepts must start at 0"):
-        foc.step_response(G, [0.1, 0.2, 0.3])
+    with pytest.raises(ValueError, match="timepts must be increasing times >= 0"):
+        foc.step_response(G, [0.0, 0.2, 0.1], method="exact")
     with pytest.raises(ValueError, match="timepts must be > 0"):
         foc.step_response(G, -1.0)
+    # points that are not a uniform grid from 0 need the exact method
+    with pytest.raises(ValueError, match="method='gl' on a uniform grid from 0"):
+        foc.step_response(G, [0.0, 0.1, 0.3], method="gl")
+    with pytest.raises(ValueError, match="not on a uniform grid from 0"):
+        foc.step_response(foc.fotf("1/(s^1.41421356 + s^0.5 + 1)"), [0.1, 0.2, 0.3])
+    with pytest.raises(ValueError, match="uniform grid from 0"):
+        foc.initial_response(G.to_foss(), [0.1, 0.3], [1.0], method="gl")
 
 
 def test_step_response_rejects_order_and_method() -> None:
@@ -500,3 +505,109 @@ def test_impulse_response_close_orders_fall_back_with_warning() -> None:
     with pytest.warns(foc.AccuracyWarning, match="first-order"):
         y = foc.impulse_response(G, _grid(1.0, 101), method="gl").outputs
     assert np.all(np.isfinite(y[1:]))
+
+
+# ------------------------------------------ defaults: accurate without options
+_G3 = "1/(0.8s^2.2 + 0.5s^0.9 + 1)"
+
+
+def _loop(kp: float) -> foc.FOTF:
+    """The FOPID loop of issue 10 (kp = 0.5: poles -0.006 +- 1.46j; kp = 2.5: unstable)."""
+    return foc.feedback(foc.fopid(kp, 0.3, 0.1, 0.8, 0.6) * foc.fotf(_G3))
+
+
+_FAMILY = [
+    pytest.param(lambda: foc.fotf(_G3), None, id="stable-3term"),
+    pytest.param(
+        lambda: foc.fotf("(s^1.2 + 3s^0.4 + 5)/(s^1.6 + 10s^1.2 + 35s^0.8 + 50s^0.4 + 24)"),
+        4.0,
+        id="book-ex6",
+    ),
+    pytest.param(lambda: _loop(0.5), 30.0, id="near-marginal"),
+    pytest.param(lambda: _loop(2.5), 20.0, id="unstable"),
+    pytest.param(lambda: _loop(0.5) * foc.fotf("exp(-0.37s)"), 20.0, id="near-marginal-delay"),
+    pytest.param(lambda: foc.fotf("1/(s^2 + 0.02s + 1)"), 60.0, id="integer-lightly-damped"),
+]
+
+
+@needs_ml
+@pytest.mark.parametrize("kind", ["step", "impulse"])
+@pytest.mark.parametrize(("model", "tfinal"), _FAMILY)
+def test_default_response_agrees_with_exact(model, tfinal, kind) -> None:
+    # issue 10 item 1: with default arguments the response is within 1e-3 of
+    # its scale of the Mittag-Leffler solution (order 1 on the default grid
+    # was 0.17 off on the near-marginal loop and 1.8 on the unstable one)
+    G = model()
+    fn = foc.step_response if kind == "step" else foc.impulse_response
+    r = fn(G, tfinal)
+    idx = np.arange(1, r.time.size, max(1, r.time.size // 150))
+    ref = fn(G, r.time[idx], method="exact").outputs  # exact at any times (item 9)
+    err = np.max(np.abs(np.asarray(r.outputs)[idx] - ref)) / np.max(np.abs(ref))
+    assert err <= 1e-3
+    assert r.method == "exact" or r.order == 3
+
+
+def test_default_step_response_of_loop_delay_model_converges() -> None:
+    # a loop delay has no exact method: the default agrees with a 16x finer
+    # order-3 reference (the delay-free part carries the starting weights)
+    L = foc.feedback(foc.fopi(1.0, 0.5, 0.8) * foc.fotf("exp(-0.3s)/(2s^1.3 + 1)"))
+    r = foc.step_response(L, 15.0)
+    h = r.time[1] / 16
+    t = np.arange((r.time.size - 1) * 16 + 1) * h
+    ref = foc.step_response(L, t, method="gl", order=3).outputs[::16]
+    assert np.max(np.abs(r.outputs - ref)) <= 1e-3 * np.max(np.abs(ref))
+
+
+def test_loop_delay_gl_is_exact_before_the_loop_delay() -> None:
+    # before t = 0.3 + 0.3 the loop has not closed: the response is that of
+    # the open forward path C G exp(-0.3 s), whose exact form is known
+    C, G = foc.fopi(1.0, 0.5, 0.8), foc.fotf("exp(-0.3s)/(2s^1.3 + 1)")
+    L = foc.feedback(C * G)
+    t = np.arange(601) * 0.001
+    y = foc.step_response(L, t, method="gl", order=3).outputs
+    ref = foc.step_response(C * G, t, method="exact").outputs
+    assert np.max(np.abs(y - ref)) <= 1e-6
+
+
+@needs_ml
+def test_exact_response_at_non_uniform_times() -> None:
+    # issue 10 item 9: Mittag-Leffler evaluation needs no grid
+    G = foc.fotf("(s^0.5 + 1)/(s^1.5 + 0.5s^0.5 + 1)*exp(-0.2s)")
+    tu = np.linspace(0.0, 5.0, 51)
+    pts = np.array([0.1, 0.2, 0.7, 1.3, 4.9, 5.0])
+    for fn in (foc.step_response, foc.impulse_response):
+        full = fn(G, tu, method="exact").outputs
+        at_pts = full[np.rint(pts * 10).astype(int)]
+        y = fn(G, pts, method="exact").outputs
+        np.testing.assert_allclose(y, at_pts, rtol=1e-13, atol=1e-15)
+        # method "auto" takes them too (exact is the only method for them)
+        assert fn(G, pts).method == "exact"
+    sys = foc.FOSS([[-1.0]], [[1.0]], [[1.0]], [[0.0]], 0.5)
+    y = foc.initial_response(sys, [0.5, 1.0], [1.0], method="exact").outputs
+    assert y[1] == pytest.approx(ml_mp(-1.0, 0.5), abs=1e-12)
+
+
+def test_response_labels_and_plot() -> None:
+    # issue 10 item 13: python-control's plot needs the labels
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    G = foc.fotf("1/(s^0.5 + 1)")
+    r = foc.step_response(G, 2.0)
+    assert r.output_labels == ["y[0]"] and r.input_labels == ["u[0]"]
+    assert r.sysname == repr(G) and repr(G) in r.title
+    r.plot()
+    foc.impulse_response(G, 2.0).plot()
+    t = _grid(2.0, 101)
+    fr = foc.forced_response(G, t, np.sin(t))
+    assert fr.input_labels == ["u[0]"]
+    fr.plot()
+    A = np.array([[-1.0, 0.5], [0.0, -2.0]])
+    mimo = foc.FOSS(A, np.eye(2), np.eye(2), np.zeros((2, 2)), 0.6)
+    rm = foc.step_response(mimo, 2.0)
+    assert rm.output_labels == ["y[0]", "y[1]"] and rm.trace_labels == ["From u[0]", "From u[1]"]
+    rm.plot()
+    foc.initial_response(mimo, 2.0, [1.0, 1.0]).plot()
+    plt.close("all")

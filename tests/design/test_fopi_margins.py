@@ -198,3 +198,17 @@ def test_tune_smith_predictor_rejects_structure() -> None:
         tune_smith_predictor(IMCP, 0.0025, 60.0, structure="pid")
     with pytest.raises(ValueError, match="eta"):
         tune_smith_predictor(IMCP, 0.0025, 60.0, eta=-1.0)
+
+
+def test_tune_smith_predictor_step_metrics_do_not_depend_on_tfinal() -> None:
+    # issue 10 item 22: the fixed 4001-point first-order simulation read
+    # 15.07 / 14.94 / 14.72 % at tfinal = 8000 / 20000 / 40000 (exact 15.161 %,
+    # u_max 2.4638); the default (accurate) response does not drift
+    vals = [
+        tune_smith_predictor(IMCP, 0.0025, 60.0, structure="pi", tfinal=tf).achieved
+        for tf in (8000.0, 40000.0)
+    ]
+    for a in vals:
+        assert a["overshoot"] == pytest.approx(15.161, abs=0.01)
+        assert a["u_max"] == pytest.approx(2.4638, abs=1e-3)
+    assert vals[0]["settling_time"] == pytest.approx(vals[1]["settling_time"], rel=1e-3)

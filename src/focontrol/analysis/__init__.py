@@ -10,6 +10,7 @@ from .ml_matrix import mittag_leffler_matrix
 from .norms import h2norm, hinfnorm
 from .root_locus import RootLocusData, root_locus
 from .stability import StabilityReport, is_stable, stability
+from .step_info import step_info
 from .time_response import (
     DelayInterpolationWarning,
     forced_response,
@@ -42,5 +43,6 @@ __all__: list[str] = [
     "root_locus",
     "stability",
     "stability_margins",
+    "step_info",
     "step_response",
 ]

@@ -361,9 +361,12 @@ def ml_response(
             else:
                 ev = np.asarray(mittag_leffler(z, q, b, float(k)), dtype=complex)
             y[pos] += r * np.exp((b - 1.0) * lt) * ev
-        _limit(b - 1.0, complex(r) * float(sps.rgamma(b)), sing)
-        if abs(b - 1.0) <= 1e-12:
-            lim_finite += r
+    for n, cn in _laurent_head(pf, (1.0 - m) / q):
+        e = q * n + m - 1.0  # the strictly proper part is sum c_n t^e / Gamma(e + 1)
+        if abs(e) <= 1e-12:
+            lim_finite += cn
+        else:
+            _limit(e, cn * float(sps.rgamma(e + 1.0)), sing)
     dropped = False
     for j, dj in enumerate(pf.direct):
         if dj == 0.0:
@@ -396,6 +399,28 @@ def ml_response(
     if not np.all(np.isfinite(out[~at0])):
         raise NumericalError("the Mittag-Leffler evaluation of the response is not finite")
     return out.reshape(t.shape)
+
+
+def _laurent_head(pf: MLPartialFractions, nmax: float) -> list[tuple[int, complex]]:
+    """Non-zero coefficients c_n, 1 <= n <= nmax, of sum r_i/(lambda - p_i)^k_i at infinity.
+
+    r/(lambda - p)^k = sum_{n >= k} binom(n - 1, k - 1) p^(n - k) r lambda^-n. The
+    true c_n vanish below the relative lambda-degree; a computed c_n is taken as
+    zero when it is below the rounding and expansion error of its own sum.
+    """
+    out: list[tuple[int, complex]] = []
+    tol = max(64.0 * np.finfo(float).eps, 10.0 * pf.rel_error)
+    for n in range(1, math.floor(nmax + 1e-9) + 1):
+        acc = 0j
+        mag = 0.0
+        for r, p, k in zip(pf.residues, pf.poles, pf.powers, strict=True):
+            if int(k) <= n:
+                term = complex(r) * math.comb(n - 1, int(k) - 1) * complex(p) ** (n - int(k))
+                acc += term
+                mag += abs(term)
+        if abs(acc) > tol * mag:
+            out.append((n, acc))
+    return out
 
 
 def _limit(expo: float, coef: complex, acc: dict[float, complex]) -> None:

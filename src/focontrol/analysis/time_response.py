@@ -48,9 +48,10 @@ from .._typing import ArrayLike, FloatArray
 from .._validation import as_float_array, check_int, check_option, check_real, check_uniform_grid
 from ..calculus import fderiv
 from ..fode import solve_linear_fode
-from ..lti import FOSS, FOTF, FPoly, principal_sheet_roots
+from ..lti import FOSS, FOTF, FPoly
 from ..special.convolution import causal_convolve, toeplitz_lower_solve
 from ..special.weights import lubich_weights
+from ._time_grid import default_grid
 
 __all__ = [
     "DelayInterpolationWarning",
@@ -64,9 +65,15 @@ _METHODS = ("auto", "exact", "gl")
 _MAX_ORDER = 6
 #: "auto" uses the exact method up to this lambda-degree of the denominator.
 _AUTO_MAX_DEGREE = 24
-#: Default number of samples and its bounds.
-_DEFAULT_N = 1001
-_MAX_DEFAULT_N = 20001
+#: ... and up to this many Mittag-Leffler evaluations (samples x partial fractions).
+_AUTO_EXACT_BUDGET = 25_000
+#: Default order of the Lubich formula of step and impulse responses.
+_DEFAULT_ORDER = 3
+#: "auto" refines the gl step until the estimated error is below this fraction
+#: of the response's scale (a 5x margin on the 1e-3 accuracy it promises).
+_AUTO_RTOL = 2e-4
+#: Largest number of samples of the refined gl grid.
+_MAX_REFINED_N = 2**17
 #: Largest lattice of exponents expanded when splitting off the head of G.
 _MAX_LATTICE = 4000
 
@@ -121,64 +128,31 @@ def _plant(sys: Any) -> _Plant:
 
 
 # ------------------------------------------------------------------- grid
-def _time_scales(g: FOTF) -> tuple[float, float]:
-    """(slow, fast) time scales of g from its lambda-roots; fallbacks (10, 0.01)."""
-    form = g.commensurate_order()
-    if not form.success or form.den is None or form.q is None or form.den_degree < 1:
-        return 10.0, 0.01
-    den = np.trim_zeros(np.asarray(form.den, dtype=float), "f")
-    if den.size < 2:
-        return 10.0, 0.01
-    lam = np.roots(den)
-    lam = lam[np.abs(lam) > 1e-12 * max(1.0, float(np.max(np.abs(lam))))]
-    if lam.size == 0:
-        return 10.0, 0.01
-    q = form.q
-    rates = np.abs(lam) ** (1.0 / q)
-    slow: list[float] = []
-    for lr in lam:
-        poles = principal_sheet_roots(np.array([lr]), q, integer=g.is_integer_order())
-        rate = abs(lr) ** (1.0 / q)
-        if poles.size == 0:
-            slow.append(10.0 / rate)  # algebraic (Mittag-Leffler) tail only
-            continue
-        for s in poles:
-            if abs(s.real) > 1e-6 * abs(s):
-                slow.append((7.0 if s.real < 0 else 5.0) / abs(s.real))
-            else:
-                slow.append(20.0 * math.pi / max(abs(s.imag), 1e-300))
-    return float(max(slow)), float(1.0 / np.max(rates))
+def _grid(plant: _Plant, timepts: Any, stacklevel: int) -> tuple[FloatArray, float, bool]:
+    """(t, h, uniform): the default grid, one from a final time, or the user's points.
 
-
-def _default_grid(plant: _Plant, tfinal: float | None) -> FloatArray:
-    slow, fast = 0.0, math.inf
-    delays: list[float] = []
-    for row in plant.tfs:
-        for g in row:
-            s_, f_ = _time_scales(g)
-            slow, fast = max(slow, s_), min(fast, f_)
-            delays += [g.delay, *g.den.delays.tolist(), *g.num.delays.tolist()]
-    delay = max(delays, default=0.0)
-    if tfinal is None:
-        tfinal = min(max(slow, 1e-6), 1e6) + delay
-    h = min(tfinal / (_DEFAULT_N - 1), fast / 20.0)
-    h = max(h, tfinal / (_MAX_DEFAULT_N - 1))
-    if delay > 0.0:  # make the largest delay a multiple of the step
-        h = delay / math.ceil(delay / h - 1e-9)
-    n = math.ceil(tfinal / h - 1e-9) + 1
-    return np.asarray(np.arange(n) * h, dtype=np.float64)
-
-
-def _grid(plant: _Plant, timepts: Any) -> tuple[FloatArray, float]:
+    Uniform grids start at 0 (h is their step); other increasing points are
+    returned with h = nan and ``uniform`` False (only the exact method takes
+    them).
+    """
     if timepts is None:
-        t = _default_grid(plant, None)
-        return t, float(t[1] - t[0])
+        t = default_grid(plant.tfs, None, stacklevel + 1)
+        return t, float(t[1] - t[0]), True
     if np.ndim(timepts) == 0:
         tf = check_real("timepts", timepts, gt=0.0)
-        t = _default_grid(plant, tf)
-        return t, float(t[1] - t[0])
-    t, h = check_uniform_grid("timepts", timepts)
-    return t, h
+        t = default_grid(plant.tfs, tf, stacklevel + 1)
+        return t, float(t[1] - t[0]), True
+    try:
+        t, h = check_uniform_grid("timepts", timepts)
+        return t, h, True
+    except ValueError as exc:
+        t = as_float_array("timepts", timepts)
+        if t.size < 1 or np.any(t < 0) or np.any(np.diff(t) <= 0):
+            raise ValueError(
+                "timepts must be increasing times >= 0 (uniform from 0 for method='gl'), "
+                f"got {t.size} points from {float(t[0]) if t.size else math.nan:g}"
+            ) from exc
+        return t, math.nan, False
 
 
 # ------------------------------------------------------- split off the head
@@ -313,7 +287,16 @@ def _shifted_weights(w: FloatArray, d: float, h: float, n: int) -> FloatArray:
 
 
 def _gl_loop_delay(g: FOTF, u: FloatArray, h: float, p: int) -> FloatArray:
-    """Plain order-p quadrature of den(D) y = num(D) u with term delays."""
+    """Order-p quadrature of den(D) y = num(D) u with term delays (io delay excluded).
+
+    den = P + sum Q_i exp(-tau_i s) with P the delay-free terms. When num has
+    no term delays, y = y_P + w: y_P solves P(D) y_P = num(D) u with the
+    starting weights of the delay-free path (order p), and the correction w,
+    which vanishes before min tau_i and starts smoother, solves the full
+    quadrature with the right-hand side -sum Q_i(D) y_P(t - tau_i) (plain
+    quadrature with shifted weights; first order at fixed t). Otherwise the
+    whole equation is the plain quadrature.
+    """
     n = u.shape[0]
     den, num = g.den, g.num
     zd = den.delays <= 1e-12
@@ -321,18 +304,36 @@ def _gl_loop_delay(g: FOTF, u: FloatArray, h: float, p: int) -> FloatArray:
         raise ValueError("the denominator must have a term without delay")
     beta = float(np.max(den.orders[zd]))
     col = np.zeros(n)
+    col_q = np.zeros(n)
     for ci, bi, di in den.terms():
-        col += ci * h ** (beta - bi) * _shifted_weights(lubich_weights(bi - beta, n, p), di, h, n)
+        w = ci * h ** (beta - bi) * _shifted_weights(lubich_weights(bi - beta, n, p), di, h, n)
+        col += w
+        if di > 1e-12:
+            col_q += w
     if col[0] == 0.0:
         raise ValueError(
             "the highest-order term of the denominator is cancelled at lag 0; "
             "this neutral/advanced delay model is not supported"
         )
+    proper = float(np.max(num.orders)) < beta
+    if proper and n > 1 and not np.any(num.delays > 1e-12):
+        pden = FPoly(den.coeffs[zd], den.orders[zd])
+        tt = np.asarray(np.arange(n) * h, dtype=np.float64)
+        y_p = _gl_input(FOTF(num, None, pden), tt, h, u, p)
+        out = y_p.copy()
+        out[1:] += toeplitz_lower_solve(col[: n - 1], -causal_convolve(col_q, y_p, n)[1:])
+        return out
     ker = np.zeros(n)
     for ci, gi, di in num.terms():
         ker += ci * h ** (beta - gi) * _shifted_weights(lubich_weights(gi - beta, n, p), di, h, n)
-    out: FloatArray = toeplitz_lower_solve(col, causal_convolve(ker, u, n))
-    return out
+    rhs = causal_convolve(ker, u, n)
+    if proper and n > 1:
+        # y(0) = 0 exactly (Book eq. (2.35)); row 0 would give y_0 = O(h^beta)
+        out = np.zeros(n)
+        out[1:] = toeplitz_lower_solve(col[: n - 1], rhs[1:])
+        return out
+    full: FloatArray = toeplitz_lower_solve(col, rhs)
+    return full
 
 
 def _solve(rnum: FPoly, rden: FPoly, u: FloatArray, t: FloatArray, p: int) -> FloatArray:
@@ -347,18 +348,22 @@ def _solve(rnum: FPoly, rden: FPoly, u: FloatArray, t: FloatArray, p: int) -> Fl
 
 
 def _gl_input(g: FOTF, t: FloatArray, h: float, u: FloatArray, p: int) -> FloatArray:
-    """Forced response of one FOTF to samples u (gl method)."""
-    us = _shift(u, g.delay, h, "the input")
+    """Forced response of one FOTF to samples u (gl method).
+
+    The delay-free part is solved from t = 0 and its response shifted by the
+    input-output delay (the same for an LTI model, and y(delay) = 0 holds
+    exactly for a proper model instead of an O(h^beta) first sample).
+    """
     if g.has_loop_delay():
-        return _gl_loop_delay(g, us, h, p)
+        return _shift(_gl_loop_delay(g, u, h, p), g.delay, h, "the response")
     heads, rn, rd = _head(g.num, g.den, 0.0)
-    y = _solve(rn, rd, us, t, p)
+    y = _solve(rn, rd, u, t, p)
     for kv, e in heads:
         if abs(e) <= 1e-12:
-            y = y + kv * us
+            y = y + kv * u
         else:
-            y = y + kv * np.asarray(fderiv(us, h, -e, order=p), dtype=float)
-    return y
+            y = y + kv * np.asarray(fderiv(u, h, -e, order=p), dtype=float)
+    return _shift(y, g.delay, h, "the response")
 
 
 def _gl_standard(g: FOTF, t: FloatArray, h: float, m: int, p: int) -> tuple[FloatArray, bool]:
@@ -388,41 +393,51 @@ def _exact_available() -> bool:
     return True
 
 
-def _exact_ok(g: FOTF) -> bool:
+def _exact_terms(g: FOTF) -> int | None:
+    """Number of partial fractions of g if the exact method is reliable for it, else None."""
     if g.has_loop_delay():
-        return False
+        return None
     form = g.commensurate_order(max_degree=_AUTO_MAX_DEGREE)
     if not form.success:
-        return False
+        return None
     from .exact_response import ml_partial_fractions
 
     try:
         pf = ml_partial_fractions(g)
     except (NumericalError, ValueError):
-        return False
-    return pf.rel_error <= 1e-10
+        return None
+    return int(pf.residues.size) + 1 if pf.rel_error <= 1e-10 else None
 
 
-def _choose(plant: _Plant, method: str, kind: str) -> str:
+def _choose(plant: _Plant, method: str, kind: str, n: int, uniform: bool) -> str:
     method = check_option("method", method, _METHODS)
     if method == "gl":
+        if not uniform:
+            raise ValueError(
+                "timepts must be a uniform grid from 0 for method='gl' (use method='exact' "
+                "for other times); use method='gl' on a uniform grid from 0"
+            )
         return "gl"
-    if method == "exact":
+    if method == "exact" or not uniform:
         for row in plant.tfs:
             for g in row:
                 form = g.commensurate_order()
                 if g.has_loop_delay() or not form.success:
+                    why = "" if uniform else "timepts not on a uniform grid from 0: "
                     raise ValueError(
-                        "method='exact' needs a commensurate model without loop delays "
-                        f"({form.message}); use method='gl'"
+                        f"{why}method='exact' needs a commensurate model without loop delays "
+                        f"({form.message}); use method='gl' on a uniform grid from 0"
                     )
         if not _exact_available():  # pragma: no cover
             raise ValueError("method='exact' needs focontrol.special.mittag_leffler")
         return "exact"
     if kind == "forced":
         return "gl"
-    ok = all(_exact_ok(g) for row in plant.tfs for g in row)
-    return "exact" if ok and _exact_available() else "gl"
+    terms = [_exact_terms(g) for row in plant.tfs for g in row]
+    if any(k is None for k in terms) or not _exact_available():
+        return "gl"
+    cost = n * sum(k for k in terms if k is not None)
+    return "exact" if cost <= _AUTO_EXACT_BUDGET else "gl"
 
 
 def _exact_standard(g: FOTF, t: FloatArray, m: int) -> FloatArray:
@@ -430,6 +445,58 @@ def _exact_standard(g: FOTF, t: FloatArray, m: int) -> FloatArray:
 
     kind = "step" if m == 1 else "impulse"
     return ml_response(ml_partial_fractions(g), t, kind=kind)
+
+
+def _effective_order(g: FOTF, h: float, m: int, p: int) -> int:
+    """Order assumed for _gl_standard on g: p; at most 2 with loop or interpolated delays."""
+    if g.has_loop_delay():
+        return min(p, 2)
+    mf = g.delay / h
+    if g.delay > 0 and abs(mf - round(mf)) > 1e-9 * max(1.0, mf):
+        return min(p, 2)
+    return p
+
+
+def _gl_refined(
+    g: FOTF, t: FloatArray, h: float, m: int, p: int
+) -> tuple[FloatArray, bool, float, bool]:
+    """Step (m = 1) or impulse (m = 0) response on t, computed on t's grid refined by 2^j.
+
+    The step is halved until the Richardson estimate |y_h - y_(h/2)| / (2^r - 1)
+    of the finer solution is at most _AUTO_RTOL times the response's scale, or
+    the refined grid would exceed _MAX_REFINED_N samples. r is the order the
+    method has for g (:func:`_effective_order`), lowered to the order observed
+    between successive differences when convergence is slower (more exponents
+    near t = 0 than starting weights, for example). Returns (y on t, Dirac
+    dropped, relative error estimate, converged).
+    """
+    n = t.shape[0]
+    with warnings.catch_warnings():
+        # the refinement controls the interpolation error of a delay shift
+        warnings.simplefilter("ignore", DelayInterpolationWarning)
+        prev, dropped = _gl_standard(g, t, h, m, p)
+        k = 1
+        est = math.inf
+        last = math.nan
+        while (n - 1) * 2 * k + 1 <= _MAX_REFINED_N:
+            k *= 2
+            hk = h / k
+            tk = np.arange((n - 1) * k + 1) * hk
+            yk, dropped = _gl_standard(g, tk, hk, m, p)
+            cur = yk[::k]
+            ok = np.isfinite(cur[1:]) & np.isfinite(prev[1:])
+            if not np.any(ok):
+                return cur, dropped, math.inf, False
+            scale = float(np.max(np.abs(cur[1:][ok])))
+            diff = float(np.max(np.abs(cur[1:][ok] - prev[1:][ok])))
+            r = float(_effective_order(g, hk, m, p))
+            if math.isfinite(last) and diff > 0.0:
+                r = min(r, max(math.log2(last / diff), 0.25))
+            est = diff / (2.0**r - 1.0) / max(scale, 1e-300)
+            prev, last = cur, diff
+            if est <= _AUTO_RTOL or scale == 0.0:
+                return cur, dropped, est, True
+    return prev, dropped, est, False
 
 
 def _exact_input(g: FOTF, t: FloatArray, h: float, u: FloatArray) -> FloatArray:
@@ -446,6 +513,10 @@ def _exact_input(g: FOTF, t: FloatArray, h: float, u: FloatArray) -> FloatArray:
         sig[1:-1] = (u[2:] - 2.0 * u[1:-1] + u[:-2]) / h
     y = u[0] * ystep + causal_convolve(sig, yramp, n)
     return np.asarray(y, dtype=float)
+
+
+def _labels(prefix: str, k: int) -> list[str]:
+    return [f"{prefix}[{i}]" for i in range(k)]
 
 
 def _response_data(
@@ -466,42 +537,70 @@ def _response_data(
         "initial": "Initial response",
     }
     finite = bool(np.all(np.isfinite(y[..., 1:])))
+    multi = kind in ("step", "impulse")
+    inputs = _labels("u", plant.ninputs)
     resp = control.TimeResponseData(
         t,
         y,
         inputs=u,
         issiso=plant.issiso,
+        output_labels=_labels("y", plant.noutputs),
+        input_labels=inputs if u is not None else None,
         title=f"{titles[kind]} of {plant.name} (method={label})",
         sysname=plant.name,
+        trace_labels=[f"From {name}" for name in inputs] if multi else None,
         trace_types=trace_types,
         plot_inputs=kind in ("forced",),
         success=finite,
         message="ok" if finite else "the response is not finite",
-        multi_trace=kind in ("step", "impulse"),
+        multi_trace=multi,
     )
     resp.method = method
     resp.order = p if method == "gl" else None
+    if kind == "step":  # the exact steady state, for step_info
+        resp.dcgain = np.array([[g.dcgain() for g in row] for row in plant.tfs])
     return resp
 
 
-def _standard(sys: Any, timepts: Any, method: str, order: int, m: int) -> control.TimeResponseData:
+def _standard(
+    sys: Any, timepts: Any, method: str, order: int | None, m: int
+) -> control.TimeResponseData:
     plant = _plant(sys)
-    p = check_int("order", order, ge=1, le=_MAX_ORDER)
-    t, h = _grid(plant, timepts)
+    p = _DEFAULT_ORDER if order is None else check_int("order", order, ge=1, le=_MAX_ORDER)
+    t, h, uniform = _grid(plant, timepts, 4)
     kind = "step" if m == 1 else "impulse"
-    meth = _choose(plant, method, kind)
+    meth = _choose(plant, method, kind, t.shape[0], uniform)
     n = t.shape[0]
     ny, nu = plant.noutputs, plant.ninputs
     y = np.zeros((ny, nu, n))
     dropped = False
-    for i in range(ny):
-        for j in range(nu):
-            g = plant.tfs[i][j]
-            if meth == "exact":
-                y[i, j] = _exact_standard(g, t, m)  # warns itself about a delta
-            else:
-                y[i, j], d = _gl_standard(g, t, h, m, p)
-                dropped |= d
+    worst = 0.0
+    with warnings.catch_warnings():
+        if timepts is None or np.ndim(timepts) == 0:
+            # our own grid: only a delay shorter than h is off the grid, and its
+            # interpolation error is below the grid's resolution
+            warnings.simplefilter("ignore", DelayInterpolationWarning)
+        for i in range(ny):
+            for j in range(nu):
+                g = plant.tfs[i][j]
+                if meth == "exact":
+                    y[i, j] = _exact_standard(g, t, m)  # warns itself about a delta
+                elif method == "auto":
+                    y[i, j], d, est, ok = _gl_refined(g, t, h, m, p)
+                    dropped |= d
+                    if not ok:
+                        worst = max(worst, est)
+                else:
+                    y[i, j], d = _gl_standard(g, t, h, m, p)
+                    dropped |= d
+    if worst > 0.0:
+        warnings.warn(
+            f"the {kind} response reached {_MAX_REFINED_N} samples with an estimated error of "
+            f"{worst:.2g} of its scale (target {_AUTO_RTOL:g}); pass a shorter final time, "
+            "or method='exact' for a commensurate model",
+            AccuracyWarning,
+            stacklevel=3,
+        )
     if dropped:
         warnings.warn(
             f"the {kind} response contains a Dirac delta (direct feedthrough) or a derivative "
@@ -518,7 +617,11 @@ def _standard(sys: Any, timepts: Any, method: str, order: int, m: int) -> contro
 
 # ----------------------------------------------------------------- public
 def step_response(
-    sys: Any, timepts: ArrayLike | float | None = None, *, method: str = "auto", order: int = 1
+    sys: Any,
+    timepts: ArrayLike | float | None = None,
+    *,
+    method: str = "auto",
+    order: int | None = None,
 ) -> control.TimeResponseData:
     """Step response of an FO transfer function or state space.
 
@@ -593,7 +696,11 @@ def step_response(
 
 
 def impulse_response(
-    sys: Any, timepts: ArrayLike | float | None = None, *, method: str = "auto", order: int = 1
+    sys: Any,
+    timepts: ArrayLike | float | None = None,
+    *,
+    method: str = "auto",
+    order: int | None = None,
 ) -> control.TimeResponseData:
     """Impulse response of an FO transfer function or state space.
 
@@ -755,7 +862,7 @@ def forced_response(
             f"inputs must have the same length as timepts ({n}), got {uu.shape[1]}"
         )
     x0 = _initial_state(plant, initial_state)
-    meth = _choose(plant, method, "forced")
+    meth = _choose(plant, method, "forced", n, True)
     y = np.zeros((plant.noutputs, n))
     for i in range(plant.noutputs):
         for j in range(nu):
@@ -839,10 +946,9 @@ def initial_response(
     plant = _Plant([[FOTF(0.0)] for _ in range(foss.noutputs)], foss, "FOSS")
     p = check_int("order", order, ge=1, le=_MAX_ORDER)
     method = check_option("method", method, _METHODS)
-    if timepts is None or np.ndim(timepts) == 0:
-        t, h = _grid(_plant(foss), timepts)
-    else:
-        t, h = check_uniform_grid("timepts", timepts)
+    t, h, uniform = _grid(_plant(foss), timepts, 3)
+    if method == "gl" and not uniform:
+        raise ValueError("method='gl' needs timepts on a uniform grid from 0; use method='exact'")
     x0 = _initial_state(plant, foss.x0 if initial_state is None else initial_state)
     if x0 is None:
         x0 = np.zeros(foss.nstates)

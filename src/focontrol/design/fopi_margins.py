@@ -365,9 +365,12 @@ def _step_metrics(m: FOTF, u: FOTF, tau0: float, tfinal: float) -> tuple[float, 
     """(overshoot %, settling time (5 %, from the step), u_max) of the SP loop."""
     from ..analysis import step_response
 
-    t = np.linspace(0.0, tfinal, 4001)
-    y = np.asarray(step_response(m, t, method="gl").outputs, dtype=float)
-    uu = np.asarray(step_response(u, t, method="gl").outputs, dtype=float)
+    # the default responses: grid from the loop's dynamics, error <= 1e-3 of the
+    # response whatever tfinal (a fixed 4001-point first-order grid drifted with it)
+    ry = step_response(m, tfinal)
+    t = np.asarray(ry.time, dtype=float)
+    y = np.asarray(ry.outputs, dtype=float)
+    uu = np.asarray(step_response(u, t).outputs, dtype=float)
     yf = 1.0
     over = max(0.0, float(np.max(y)) - yf) * 100.0
     out = np.flatnonzero(np.abs(y - yf) > 0.05 * abs(yf))
