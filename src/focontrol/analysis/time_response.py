@@ -7,7 +7,7 @@ responses). The functions mirror python-control's ``step_response``,
 ``impulse_response``, ``forced_response`` and ``initial_response`` and
 return ``control.TimeResponseData``.
 
-Two methods:
+Methods:
 
 ``"gl"``
     The whole equation den(D) y = num(D) u is Lubich's order-p convolution
@@ -17,14 +17,22 @@ Two methods:
     initial values). Parts of G that the integral form cannot carry at order
     p are split off first and handled exactly: the terms kappa s^{-e} of the
     expansion of G at s = infinity with e <= 0 (direct term, improper part;
-    e <= 1 for the impulse response). Models with loop (term) delays use
-    the plain quadrature with shifted weights (first order).
+    e <= 1 for the impulse response). Models with loop (term) delays:
+    the delay-free part of the loop is solved as above and the loop-delay
+    correction by the plain quadrature with shifted weights.
 ``"exact"``
     Mittag-Leffler partial fractions (:mod:`focontrol.analysis.exact_response`,
     Book §13.1.4), for commensurate models; the free response of a FOSS is
     C E_alpha(A t^alpha) x0 (:mod:`focontrol.analysis.ml_matrix`).
+``"auto"`` (the default)
+    The exact method where it is reliable and cheap, otherwise ``"gl"`` of
+    order 3 on the requested grid refined by 2, 4, ... until the Richardson
+    estimate of its error is below 2e-4 of the response's scale: default
+    responses are accurate to about 1e-3 whatever the grid.
 
-Grids are uniform, t_k = k h from 0; the first input sample counts (a step
+Default grids (:mod:`focontrol.analysis._time_grid`) follow the model's
+modes. gl grids are uniform, t_k = k h from 0 (the exact method takes any
+increasing times); the first input sample counts (a step
 is u_0 = 1, DESIGN §2) -- FOMCON and FOTF drop it (spec/ch13.md §1.4).
 An input-output delay that is a multiple of h is an exact shift; otherwise
 the shift interpolates linearly and warns (:class:`DelayInterpolationWarning`;
@@ -631,52 +639,71 @@ def step_response(
         Causal model; a FOSS may be MIMO (one trace per input). A FOSS's own
         ``x0`` is not used (zero initial state, as python-control's default).
     timepts : array_like or float, optional
-        Uniform grid t_k = k h from 0, or the final time (then the number of
-        samples is chosen), or None: the final time from the slowest pole
-        (7/|Re s| for a principal-sheet pole, 10/|lambda|^(1/q) for a
-        lambda-root without one, plus the delay) and h from the fastest.
+        Uniform grid t_k = k h from 0; any increasing times >= 0 (the exact
+        method only); the final time (then the step is chosen); or None:
+        the final time from the slowest mode (7/|Re s| for a principal-sheet
+        pole, 10/|lambda|^(1/q) for a lambda-root without one, plus the
+        delay), h from the fastest time scale and 25 samples per period of
+        a lightly damped mode, at most 20001 samples. Poles come from the
+        lambda-polynomial up to degree 200, otherwise (loop delays,
+        non-commensurate orders) the scales are read off |G(j w)|.
     method : {"auto", "gl", "exact"}, default "auto"
-        ``"gl"``: Lubich/GL quadrature of order ``order``. ``"exact"``:
-        Mittag-Leffler partial fractions (commensurate models without loop
-        delays). ``"auto"``: exact for commensurate models of lambda-degree
-        <= 24 without loop delays, gl otherwise. The choice is in the
-        response's ``method`` attribute and its title.
-    order : int, default 1
-        Order p of the Lubich formula, 1 <= p <= 6 (gl only).
+        ``"gl"``: Lubich/GL quadrature of order ``order`` on the grid.
+        ``"exact"``: Mittag-Leffler partial fractions (commensurate models
+        without loop delays). ``"auto"``: exact for commensurate models of
+        lambda-degree <= 24 without loop delays when that costs at most
+        25,000 Mittag-Leffler evaluations; otherwise gl on the grid refined
+        by 2, 4, ... until the Richardson estimate of the error is below
+        2e-4 of the response's scale (values reported on the given grid).
+        The choice is in the response's ``method`` attribute and its title.
+    order : int, optional
+        Order p of the Lubich formula, 1 <= p <= 6 (gl only); default 3.
 
     Returns
     -------
     control.TimeResponseData
         ``t, y = step_response(G)`` unpacks as in python-control; outputs
-        of shape (N,) for SISO, (p, m, N) for MIMO. Extra attributes
-        ``method`` ("gl" or "exact") and ``order``.
+        of shape (N,) for SISO, (p, m, N) for MIMO; labels ``u[j]``,
+        ``y[i]``, system name the model string, so ``r.plot()`` works.
+        Extra attributes ``method`` ("gl" or "exact"), ``order`` and
+        ``dcgain`` (the exact steady state, for :func:`step_info`).
 
     Raises
     ------
     TypeError
         If ``sys`` has the wrong type or ``order`` is not an integer.
     ValueError
-        If ``timepts`` is not a uniform increasing grid from 0, ``order`` is
-        outside 1..6, ``method`` is unknown, or ``method="exact"`` is asked
-        for a non-commensurate model.
+        If ``timepts`` is not increasing and >= 0, or not a uniform grid
+        from 0 for the gl method, ``order`` is outside 1..6, ``method`` is
+        unknown, or ``method="exact"`` is asked for a non-commensurate model.
     NumericalError
         If the Toeplitz solve or the partial fractions fail.
 
     Warns
     -----
     DelayInterpolationWarning
-        If the delay is not a multiple of h (gl).
+        If the delay is not a multiple of h on a grid you gave (gl).
+    AccuracyWarning
+        If "auto" reached 131,072 internal samples before its error target,
+        or the default grid (at its cap) has fewer than 25 samples per
+        period of a lightly damped mode.
 
     Notes
     -----
-    gl: error O(h^p) at fixed t > 0 for delay-free models (starting
-    weights of :func:`focontrol.fode.solve_linear_fode`; observed orders
-    1, 2, 3 in the tests against the Mittag-Leffler solution and, for integer
-    orders, python-control). The direct term and the improper part of G
-    (exponents e <= 0 of its expansion at infinity) are exact. A delay that
-    is not a multiple of h limits the order to 2; loop delays to 1.
-    O(N log N) time (N = 10^6 samples in about 2-3 s). exact: accuracy of
-    the Mittag-Leffler function times the cancellation of the partial
+    Default accuracy: within 1e-3 of the response's scale of the exact
+    solution on the book's and the tests' models (stable, near-marginal,
+    unstable, delayed), tested; typically 0.01-0.3 s. gl: error O(h^p) at
+    fixed t > 0 for delay-free models (starting weights of
+    :func:`focontrol.fode.solve_linear_fode`; observed orders 1, 2, 3 in the
+    tests against the Mittag-Leffler solution and, for integer orders,
+    python-control). Order 1 damps lightly damped modes (0.17 error on a
+    loop with poles -0.006 +- 1.46j over 30 s at 1001 samples; order 3:
+    2e-4). The direct term and the improper part of G (exponents e <= 0 of
+    its expansion at infinity) are exact. A delay that is not a multiple of
+    h limits the order to 2. Loop delays: the delay-free part keeps order p
+    and the loop correction is first order or better. O(N log N) time
+    (N = 10^6 samples in about 2-3 s). exact: accuracy of the
+    Mittag-Leffler function times the cancellation of the partial
     fractions; O(N n).
 
     References
@@ -711,16 +738,17 @@ def impulse_response(
     timepts : array_like or float, optional
         As for :func:`step_response`.
     method : {"auto", "gl", "exact"}, default "auto"
-        As for :func:`step_response`.
-    order : int, default 1
-        Order p of the Lubich formula, 1 <= p <= 6 (gl only).
+        As for :func:`step_response` (same accuracy target for "auto").
+    order : int, optional
+        Order p of the Lubich formula, 1 <= p <= 6 (gl only); default 3.
 
     Returns
     -------
     control.TimeResponseData
         The response g(t) = L^{-1}[G](t). At t = delay the limit from the
-        right: +-inf for relative order < 1 (e.g. t^(alpha-1)
-        E_{alpha,alpha}(-t^alpha) for 1/(s^alpha + 1)).
+        right: 0 for relative order rho > 1, the leading coefficient for
+        rho = 1, +-inf for rho < 1 (e.g. t^(alpha-1) E_{alpha,alpha}(-t^alpha)
+        for 1/(s^alpha + 1)).
 
     Raises
     ------
@@ -737,7 +765,9 @@ def impulse_response(
         If the response has a Dirac delta (direct term) at t = delay; it is
         left out of the samples, as ``control.impulse_response`` does.
     DelayInterpolationWarning
-        If the delay is not a multiple of h (gl).
+        If the delay is not a multiple of h on a grid you gave (gl).
+    AccuracyWarning
+        As for :func:`step_response`.
 
     Notes
     -----
