@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import scipy.optimize as sopt
 
+import focontrol as foc
 from focontrol.design import amigo, tune_fmigo, ziegler_nichols
 
 # Book Table 5.3 ZN rows on the Table 5.2 FOPDT models: (L, T, Kp, Ki, Ms, ISE)
@@ -96,3 +97,41 @@ def test_amigo_rejects_structure() -> None:
         amigo(1.0, 1.0, 1.0, structure="pd")
     with pytest.raises(ValueError, match="K must be > 0"):
         amigo(-1.0, 1.0, 1.0)
+
+
+FOPDT_FORMS = [
+    ("exp(-1s)/(0.09s+1)", (1.0, 1.0, 0.09)),
+    ("2exp(-0.5s)/(4s+1)", (2.0, 0.5, 4.0)),
+    ("3exp(-0.7s)/(6s+1.5)", (2.0, 0.7, 4.0)),  # den normalized: K = 3/1.5, T = 6/1.5
+]
+
+
+@pytest.mark.parametrize(("text", "klt"), FOPDT_FORMS)
+@pytest.mark.parametrize("kind", ["string", "fotf", "control"])
+def test_classical_rules_accept_a_fopdt_plant(text: str, klt: tuple[float, ...], kind: str) -> None:
+    """Issue 10 item 12: (K, L, T) or the FOPDT plant itself, same result."""
+    import control
+
+    g = foc.fotf(text)
+    plant: object = {"string": text, "fotf": g, "control": None}[kind]
+    if kind == "control":
+        plant = control.tf([float(g.num.coeffs[0])], list(g.den.coeffs))
+        plant = foc.fotf(plant) * foc.fotf(f"exp(-{g.delay}s)")
+    for rule, kw in ((ziegler_nichols, {}), (amigo, {}), (foc.fmigo_rule, {})):
+        a = rule(*klt, **kw)
+        b = rule(plant, **kw)
+        assert a.params.keys() == b.params.keys()
+        for key in a.params:
+            assert b.params[key] == pytest.approx(a.params[key], rel=1e-14)
+    r = ziegler_nichols(plant, structure="pid", method="step")
+    assert r.params == pytest.approx(ziegler_nichols(*klt, structure="pid", method="step").params)
+
+
+def test_classical_rules_reject_non_fopdt_plants() -> None:
+    for text in ["exp(-1s)/(s+1)^2", "(s+1)exp(-1s)/(2s+1)", "exp(-1s)/(s^0.5+1)"]:
+        with pytest.raises(ValueError, match="must be a FOPDT model"):
+            amigo(text)
+    with pytest.raises(TypeError, match="L and T are required"):
+        ziegler_nichols(1.0)
+    with pytest.raises(TypeError, match="L and T must be omitted"):
+        foc.fmigo_rule("exp(-1s)/(s+1)", 1.0)

@@ -23,6 +23,7 @@ import scipy.optimize as sopt
 from .._errors import NumericalError
 from .._typing import ComplexArray, FloatArray
 from ..lti.fotf import FOTF
+from ..lti.fpoly import ORDER_TOL
 
 __all__: list[str] = []
 
@@ -237,6 +238,48 @@ def as_plant(plant: Any, name: str = "plant") -> FOTF:
     if not g.is_causal():
         raise ValueError(f"{name} must be causal (no exp(+T s) factor), got {g}")
     return g
+
+
+def fopdt_params(K: Any, L: Any, T: Any, name: str = "plant K") -> tuple[Any, Any, Any]:
+    """(K, L, T) of K exp(-L s)/(T s + 1): explicit, or read off a FOPDT plant given as K.
+
+    A plant (FOTF, model string, python-control system) passed as ``K`` with
+    ``L`` and ``T`` omitted must have a constant numerator, a denominator
+    a1 s + a0 (or a0), no delays inside num/den and an input delay; then
+    K = b0/a0, T = a1/a0, L = delay. Range checks are the caller's.
+    """
+    from ..lti.fotf import _is_scalar
+
+    if _is_scalar(K) or isinstance(K, (bool, np.bool_, np.ndarray)):
+        if L is None or T is None:
+            raise TypeError(
+                "L and T are required with a numeric K (or pass the FOPDT plant as the first "
+                "argument, e.g. ziegler_nichols(fotf('2exp(-0.5s)/(4s+1)')))"
+            )
+        return K, L, T
+    if L is not None or T is not None:
+        raise TypeError(
+            f"{name} is a plant, so L and T must be omitted (they are read off the model); "
+            f"got L={L!r}, T={T!r}"
+        )
+    g = as_plant(K, name).simplify()
+    num, den = g.num, g.den
+    a = den.orders
+    ok = (
+        not g.has_loop_delay()
+        and num.is_constant()
+        and den.nterms <= 2
+        and bool(np.all((np.abs(a) <= ORDER_TOL) | (np.abs(a - 1.0) <= ORDER_TOL)))
+        and bool(np.any(np.abs(a) <= ORDER_TOL))
+    )
+    if not ok:
+        raise ValueError(
+            f"{name} must be a FOPDT model K exp(-L s)/(T s + 1) (constant numerator, "
+            f"denominator a1 s + a0, an input delay), got {g!r}"
+        )
+    a0 = float(den.coeffs[np.abs(a) <= ORDER_TOL][0])
+    a1 = float(den.coeffs[np.abs(a - 1.0) <= ORDER_TOL][0]) if den.nterms == 2 else 0.0
+    return float(num.coeffs[0]) / a0, g.delay, a1 / a0
 
 
 def require_stable(g: FOTF, method: str, *, allow_integrator: bool) -> None:

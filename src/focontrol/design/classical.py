@@ -13,17 +13,19 @@ itself (the optimization AMIGO approximates) is ``tune_fmigo(G, lam=1)``.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from .._validation import check_option, check_real
 from ..lti.fotf import FOTF
-from ._specs import measure_loop
+from ._specs import fopdt_params, measure_loop
 from .controllers import fopi, fopid
 from .result import TuningResult
 
 __all__ = ["amigo", "ziegler_nichols"]
 
 
-def _fopdt(K: float, L: float, T: float) -> tuple[float, float, float, FOTF]:
+def _fopdt(K: Any, L: Any, T: Any) -> tuple[float, float, float, FOTF]:
+    K, L, T = fopdt_params(K, L, T)
     k = check_real("K", K, gt=0.0)
     dead = check_real("L", L, gt=0.0)
     tc = check_real("T", T, ge=0.0)
@@ -51,18 +53,25 @@ def _result(
 
 
 def ziegler_nichols(
-    K: float, L: float, T: float, *, structure: str = "pi", method: str = "frequency"
+    K: Any,
+    L: float | None = None,
+    T: float | None = None,
+    *,
+    structure: str = "pi",
+    method: str = "frequency",
 ) -> TuningResult:
     """Ziegler-Nichols PI/PID for the FOPDT model K e^(-Ls)/(Ts+1).
 
     Parameters
     ----------
-    K : float
-        Static gain, K > 0.
-    L : float
-        Dead time, L > 0.
-    T : float
-        Time constant, T >= 0.
+    K : float or FOPDT plant
+        Static gain, K > 0; or the plant K exp(-L s)/(T s + 1) itself (an
+        FOTF, a model string such as ``"2exp(-0.5s)/(4s+1)"`` or a
+        python-control system with an input delay), with L and T omitted.
+    L : float, optional
+        Dead time, L > 0 (required with a numeric K).
+    T : float, optional
+        Time constant, T >= 0 (required with a numeric K).
     structure : {"pi", "pid"}, default "pi"
         Controller type.
     method : {"frequency", "step"}, default "frequency"
@@ -82,9 +91,11 @@ def ziegler_nichols(
     Raises
     ------
     ValueError
-        If an argument is out of range (``method="step"`` needs T > 0).
+        If an argument is out of range (``method="step"`` needs T > 0), or
+        a plant is not FOPDT (constant numerator, denominator a1 s + a0).
     TypeError
-        If an argument is not a real number.
+        If an argument is not a real number or a model, or L/T are missing
+        with a numeric K or given with a plant.
 
     Notes
     -----
@@ -126,17 +137,21 @@ def ziegler_nichols(
     return _result(g, 0.6 * ku, 0.5 * tu, 0.125 * tu, "Ziegler-Nichols frequency PID", extra)
 
 
-def amigo(K: float, L: float, T: float, *, structure: str = "pi") -> TuningResult:
+def amigo(
+    K: Any, L: float | None = None, T: float | None = None, *, structure: str = "pi"
+) -> TuningResult:
     """AMIGO PI/PID rules for the FOPDT model K e^(-Ls)/(Ts+1).
 
     Parameters
     ----------
-    K : float
-        Static gain, K > 0.
-    L : float
-        Dead time, L > 0.
-    T : float
-        Time constant, T >= 0.
+    K : float or FOPDT plant
+        Static gain, K > 0; or the plant K exp(-L s)/(T s + 1) itself (an
+        FOTF, a model string such as ``"2exp(-0.5s)/(4s+1)"`` or a
+        python-control system with an input delay), with L and T omitted.
+    L : float, optional
+        Dead time, L > 0 (required with a numeric K).
+    T : float, optional
+        Time constant, T >= 0 (required with a numeric K).
     structure : {"pi", "pid"}, default "pi"
         Controller type.
 
@@ -153,9 +168,10 @@ def amigo(K: float, L: float, T: float, *, structure: str = "pi") -> TuningResul
     Raises
     ------
     ValueError
-        If an argument is out of range.
+        If an argument is out of range, or a plant is not FOPDT.
     TypeError
-        If an argument is not a real number.
+        If an argument is not a real number or a model, or L/T are missing
+        with a numeric K or given with a plant.
 
     Notes
     -----

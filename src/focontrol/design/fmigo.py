@@ -31,6 +31,7 @@ from ._specs import (
     as_plant,
     closed_loops,
     design_grid,
+    fopdt_params,
     ise_setpoint,
     loop_response,
     measure_loop,
@@ -391,17 +392,21 @@ def _fmigo_order(tau: float) -> float:
     return 0.7
 
 
-def fmigo_rule(K: float, L: float, T: float, *, lam: float | None = None) -> TuningResult:
+def fmigo_rule(
+    K: Any, L: float | None = None, T: float | None = None, *, lam: float | None = None
+) -> TuningResult:
     """F-MIGO tuning rule (5.27) for a FOPDT model K e^(-Ls)/(Ts+1).
 
     Parameters
     ----------
-    K : float
-        Static gain, K > 0.
-    L : float
-        Dead time, L > 0.
-    T : float
-        Time constant, T > 0.
+    K : float or FOPDT plant
+        Static gain, K > 0; or the plant K exp(-L s)/(T s + 1) itself (an
+        FOTF, a model string or a python-control system), with L and T
+        omitted.
+    L : float, optional
+        Dead time, L > 0 (required with a numeric K).
+    T : float, optional
+        Time constant, T > 0 (required with a numeric K).
     lam : float, optional
         Order override, 0 < lam < 2. None: the order rule in Notes.
 
@@ -419,9 +424,11 @@ def fmigo_rule(K: float, L: float, T: float, *, lam: float | None = None) -> Tun
     Raises
     ------
     ValueError
-        If K, L or T is not positive or ``lam`` is outside (0, 2).
+        If K, L or T is not positive, ``lam`` is outside (0, 2), or a plant
+        is not FOPDT.
     TypeError
-        If an argument is not a real number.
+        If an argument is not a real number or a model, or L/T are missing
+        with a numeric K or given with a plant.
 
     Notes
     -----
@@ -450,6 +457,7 @@ def fmigo_rule(K: float, L: float, T: float, *, lam: float | None = None) -> Tun
     >>> r.params["lam"], round(r.params["Kp"], 2), round(r.params["Ki"], 2)
     (1.1, 0.32, 0.53)
     """
+    K, L, T = fopdt_params(K, L, T)
     k = check_real("K", K, gt=0.0)
     dead = check_real("L", L, gt=0.0)
     tc = check_real("T", T, gt=0.0)
