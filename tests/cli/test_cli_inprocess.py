@@ -172,6 +172,13 @@ def test_bad_input_exits_2_with_one_line(argv, message, capsys) -> None:
     assert len([ln for ln in err.splitlines() if "error" in ln]) == 1
 
 
+def test_debug_shows_the_exception() -> None:
+    with pytest.raises(ValueError, match="invalid model string"):
+        main(["analyze", "1/(s+", "--debug"])
+    with pytest.raises(CLIError, match=r"cannot read model file 'missing\.json'"):
+        main(["--debug", "bode", "missing.json"])
+
+
 def test_numerical_failure_exits_1(monkeypatch, capsys) -> None:
     def fail(*a, **k):
         raise foc.NumericalError("the Toeplitz solve failed")

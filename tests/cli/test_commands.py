@@ -62,7 +62,6 @@ def _jobs(model_json: str) -> dict[str, Job]:
         "identify": Job(("identify", "data.csv")),
         "demo": Job(("demo", *DEMO, "--no-figures", "--json", "--out", "demo")),
         "bad_model": Job(("analyze", "1/(s+")),
-        "bad_model_debug": Job(("analyze", "1/(s+", "--debug")),
         "bad_file": Job(("bode", "missing.json")),
     }
     # a port out of range is refused before any server starts (with or without the app)
@@ -227,8 +226,6 @@ def test_bad_input_one_line_exit_2(runs) -> None:
         "focontrol analyze: error: MODEL: invalid model string: unexpected end of text "
         "at position 5"
     ]
-    r = runs[0]["bad_model_debug"]
-    assert r.returncode != 0 and "Traceback" in r.stderr and "ValueError" in r.stderr
     r = runs[0]["bad_file"]
     assert r.returncode == 2 and "cannot read model file 'missing.json'" in r.stderr
     assert "Traceback" not in r.stderr

@@ -33,7 +33,7 @@ __all__ = [
 ]
 
 
-class CLIError(Exception):
+class CLIError(ValueError):
     """Bad command-line input: reported as one line on stderr, exit status 2."""
 
 

@@ -124,10 +124,14 @@ def add_discretize_options(p: argparse.ArgumentParser) -> None:
 def discretize_args(model: Any, args: argparse.Namespace) -> Any:
     """``focontrol.discretize(model, args.dt, method=..., <options given>)``."""
     from ..approx import discretize
-    from ..lti import FOTF
+    from ..lti import FOSS, FOTF
 
-    if not isinstance(model, FOTF):
-        raise CLIError(f"MODEL must be a transfer function (FOTF) here, got {type(model).__name__}")
+    if isinstance(model, FOSS):
+        if (model.ninputs, model.noutputs) != (1, 1):
+            raise CLIError("MODEL must be SISO to be discretized")
+        model = model.to_fotf()
+    if not isinstance(model, FOTF):  # pragma: no cover - load_model gives FOTF or FOSS
+        raise CLIError(f"MODEL must be a transfer function, got {type(model).__name__}")
     band = args.band or (None, None)
     return discretize(
         model,
