@@ -33,6 +33,24 @@ def test_memory_matches_direct_sums(n_steps: int) -> None:
         np.testing.assert_allclose(got[r, 1], _direct_sums(k2[r], sig[1]), atol=1e-11)
 
 
+@pytest.mark.parametrize("n_steps", [300, 4100])
+def test_memory_single_group_matches_direct_sums(n_steps: int) -> None:
+    # one group spanning every column (no fancy indexing), decaying PI kernels:
+    # dense squares up to 256 lags, FFT squares with the head summed directly beyond
+    rng = np.random.default_rng(7)
+    ker = np.vstack([rectangle_weights(0.4, n_steps + 1), trapezoid_weights(0.4, n_steps + 1)])
+    sig = rng.standard_normal((2, n_steps + 1))
+    mem = _Memory([(np.array([0, 1]), ker)], 2, n_steps)
+    got = np.zeros((2, 2, n_steps + 1))
+    for n in range(n_steps + 1):
+        got[:, :, n] = mem.sums(n)
+        mem.push(n, sig[:, n])
+    for r in range(2):
+        ref = _direct_sums(ker[r], sig)
+        scale = np.abs(ker[r][1:]).sum() * np.abs(sig).max()
+        assert np.max(np.abs(got[r] - ref)) <= 1e-14 * scale
+
+
 def _mp_weights(alpha: float, m: int) -> tuple[float, float, float, float]:
     p = mp.mpf(alpha) + 1
     g = mp.gamma(p + 1)

@@ -17,7 +17,9 @@ therefore stopped when, at a leaf end, all of the following hold:
 - |y| exceeds ``_SCALE_FACTOR`` times the problem's initial scale (the
   initial values, the Taylor term and the first leaf of the solution);
 - |y| has grown at least ``_GROWTH`` fold over the last ``_WINDOW`` leaves;
-- predictor and corrector differ by more than ``_PC_RELATIVE`` of |y|.
+- predictor and corrector differ by more than ``_PC_RELATIVE`` of |y|
+  (on the spurious mode of D^0.4 y = -10 y they differ by 2 to 10 times |y|,
+  on E_0.5(t^0.5) by less than 1e-4 of it).
 
 The message quotes the directional slope |f(y_c) - f(y_p)| / |y_c - y_p| of
 the right-hand side times h^alpha (the z of the linear stability analysis).
@@ -36,8 +38,8 @@ __all__: list[str] = []
 
 #: |y| must exceed this multiple of the problem's initial scale.
 _SCALE_FACTOR = 100.0
-#: ... have grown this much over the last _WINDOW leaves ...
-_GROWTH = 2.0
+#: ... have grown this much over the last (up to) _WINDOW leaves ...
+_GROWTH = 1.25
 _WINDOW = 4
 #: ... while predictor and corrector differ by this fraction of |y|.
 _PC_RELATIVE = 0.05
@@ -68,7 +70,7 @@ class _GrowthMonitor:
         if not self._maxima:
             self.scale = max(self.scale, ymax)  # first leaf: part of the scale
         self._maxima.append(ymax)
-        if len(self._maxima) <= _WINDOW:
+        if len(self._maxima) < 2:
             return False
         return ymax > _SCALE_FACTOR * self.scale and ymax > _GROWTH * self._maxima[0]
 
@@ -80,15 +82,15 @@ class _GrowthMonitor:
         """
         ymax = self._maxima[-1]
         diff = float(np.max(np.abs(yc - yp)))
-        size = float(np.max(np.abs(yc)))
-        if not diff > _PC_RELATIVE * size:
+        if not diff > _PC_RELATIVE * ymax:
             return None
         slope = float(np.max(np.abs(fc - fp))) / diff
         grown = ymax / self._maxima[0]
+        steps = (len(self._maxima) - 1) * _BLOCK
         return (
             f"the solution grew to |y| = {ymax:.3g} ({grown:.3g}x over the last "
-            f"{_WINDOW * _BLOCK} steps, {ymax / self.scale:.3g}x its initial scale) while "
-            f"predictor and corrector differ by {diff / size:.0%} of it: the step is "
+            f"{steps} steps, {ymax / self.scale:.3g}x its initial scale) while "
+            f"predictor and corrector differ by {diff / ymax:.0%} of it: the step is "
             f"outside the stability region of the explicit method (h^alpha*|df/dy| ~ "
             f"{self.h_alpha * slope:.3g}); use a smaller h or the implicit method 'pi-trapz'"
         )

@@ -395,7 +395,10 @@ class _ArrayNewton:
     """Solve Y = R + gamma * f(t, Y) for Y of shape (n, k), member by member.
 
     Same strategy as :class:`_ListNewton` with one iteration matrix per
-    ensemble member; the iteration stops when every member has converged.
+    ensemble member; a member that has converged keeps its value, and the
+    iteration stops when every member has. The matrices are refreshed
+    together (when any member stalls), so a member's iterates can differ from
+    those of its own solve by the Newton tolerance.
     """
 
     def __init__(self, prob: _Problem, gamma: FloatArray, tol: float, max_iter: int) -> None:
@@ -428,16 +431,18 @@ class _ArrayNewton:
             inv = self.inv
             assert inv is not None
             prev = np.full(self.prob.k, math.inf)
+            done = np.zeros(self.prob.k, dtype=bool)
             for _ in range(self.max_iter):
                 res = y - rhs - self.gamma * fy
                 dy: FloatArray = np.einsum("jil,lj->ij", inv, res)
+                dy[:, done] = 0.0  # converged members keep their value
                 y = y - dy
                 fy = self.prob.f_array(t, y)
                 size = np.max(np.abs(dy), axis=0)
                 scale = self.tol * (1.0 + np.max(np.abs(y), axis=0))
                 with np.errstate(divide="ignore", invalid="ignore"):
                     rate = size / prev
-                    done = (size <= scale) | (
+                    done |= (size <= scale) | (
                         (rate > 0.0) & (rate < 1.0) & (rate / (1.0 - rate) * size <= scale)
                     )
                 if done.all():

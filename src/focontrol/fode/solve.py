@@ -193,12 +193,13 @@ def solve_fode(
         once. ``y0`` then has shape (n, k) (or (n, m, k) with initial
         derivatives), column j holding member j; ``fun(t, y)`` receives y of
         shape (n, k) and returns shape (n, k); ``jac(t, y)`` returns shape
-        (n, n, k) (or (n, n) when shared). Every member gets exactly the
-        steps of its own solve (each Newton iteration runs until every member
-        has converged), and the per-step cost of the loop is paid once for
-        the whole ensemble. Parameters that differ between members are
-        arrays of shape (k,) inside ``fun``. A failure of any member stops
-        the whole ensemble at that step.
+        (n, n, k) (or (n, n) when shared). Each member follows the steps of
+        its own solve: "pece" gives the same values to rounding, the
+        implicit methods to within their Newton tolerance (a member stops
+        iterating when it has converged). The per-step cost of the loop is
+        paid once for the whole ensemble. Parameters that differ between
+        members are arrays of shape (k,) inside ``fun``. A failure of any
+        member stops the whole ensemble at that step.
 
     Returns
     -------
