@@ -29,6 +29,7 @@ from .._errors import AccuracyWarning, NumericalError
 from .._typing import ComplexArray, FloatArray
 from .._validation import as_complex_array, as_float_array, check_real
 from ..special.convolution import causal_convolve
+from ._filter_checks import measured_band, relative_error
 
 __all__ = [
     "DiscreteFilter",
@@ -73,6 +74,16 @@ class DiscreteFilter:
         Sampling period.
     method : str or None
         Producing method.
+    target : float, FOTF or None
+        Continuous operator the filter discretizes: the order alpha of
+        s^alpha or the FOTF (set by :func:`focontrol.discretize`; None for
+        filters built directly).
+    band_rtol : float or None
+        Relative tolerance that defines :attr:`valid_band`.
+    valid_band : tuple of float or None
+        (w_lo, w_hi) in rad/s where |H(e^{j w dt}) / G(j w) - 1| <=
+        ``band_rtol`` for the target G (w_lo = 0: accurate down to 1e-8 of
+        the Nyquist frequency; None: no target, or accurate nowhere).
 
     Raises
     ------
@@ -99,7 +110,7 @@ class DiscreteFilter:
     array([0.5, 1. , 1. ])
     """
 
-    __slots__ = ("_a", "_b", "_dt", "_method", "_sos", "_zpk")
+    __slots__ = ("_a", "_b", "_band", "_dt", "_method", "_rtol", "_sos", "_target", "_zpk")
 
     _b: FloatArray
     _a: FloatArray
@@ -107,6 +118,9 @@ class DiscreteFilter:
     _method: str | None
     _zpk: tuple[ComplexArray, ComplexArray, float] | None
     _sos: FloatArray | None
+    _target: Any
+    _rtol: float | None
+    _band: tuple[float, float] | bool | None
 
     def __init__(
         self,
@@ -133,6 +147,15 @@ class DiscreteFilter:
         object.__setattr__(self, "_method", method)
         object.__setattr__(self, "_zpk", None)
         object.__setattr__(self, "_sos", None)
+        object.__setattr__(self, "_target", None)
+        object.__setattr__(self, "_rtol", None)
+        object.__setattr__(self, "_band", False)  # False: not computed yet
+
+    def _set_target(self, target: Any, rtol: float) -> None:
+        """Record the continuous operator (discretize); the band is measured lazily."""
+        object.__setattr__(self, "_target", target)
+        object.__setattr__(self, "_rtol", float(rtol))
+        object.__setattr__(self, "_band", False)
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -263,6 +286,24 @@ class DiscreteFilter:
     def method(self) -> str | None:
         """Name of the discretization that produced the filter, if any."""
         return self._method
+
+    @property
+    def target(self) -> Any:
+        """Continuous operator discretized: order alpha (float), FOTF, or None."""
+        return self._target
+
+    @property
+    def band_rtol(self) -> float | None:
+        """Relative tolerance defining :attr:`valid_band` (None without a target)."""
+        return self._rtol
+
+    @property
+    def valid_band(self) -> tuple[float, float] | None:
+        """(w_lo, w_hi) in rad/s where the filter is within ``band_rtol`` of its target."""
+        if self._band is False:
+            band = None if self._rtol is None else self.accurate_band(self._rtol)
+            object.__setattr__(self, "_band", band)
+        return self._band  # type: ignore[return-value]
 
     @property
     def has_zpk(self) -> bool:
@@ -461,6 +502,84 @@ class DiscreteFilter:
             raise ValueError("omega must be >= 0 rad/s")
         out: ComplexArray = np.asarray(self._eval(np.exp(1j * w * self._dt)), dtype=complex)
         return out
+
+    def relative_error(self, omega: Any) -> FloatArray:
+        """Relative error of the frequency response against the target.
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies in rad/s, >= 0.
+
+        Returns
+        -------
+        numpy.ndarray
+            |H(e^{j omega dt}) - G(j omega)| / |G(j omega)|, with G the
+            continuous target ((j omega)^alpha for an order alpha, the
+            FOTF's response otherwise); inf where either is not finite.
+
+        Raises
+        ------
+        ValueError
+            If the filter has no target (not built by
+            :func:`focontrol.discretize`) or a frequency is negative.
+
+        Notes
+        -----
+        Cost O(len(omega) * order) plus the target's evaluation.
+
+        References
+        ----------
+        Book §12.2 (Bode comparisons of Figs. 12.4–12.5).
+        """
+        if self._target is None:
+            raise ValueError(
+                "relative_error needs the continuous target: this filter was not built by "
+                "focontrol.discretize"
+            )
+        w = as_float_array("omega", omega, ndim=None)
+        if np.any(w < 0):
+            raise ValueError("omega must be >= 0 rad/s")
+        return relative_error(self, self._target, w)
+
+    def accurate_band(self, rtol: float = 0.1) -> tuple[float, float] | None:
+        """Widest band where the filter follows its continuous target within rtol.
+
+        Parameters
+        ----------
+        rtol : float, default 0.1
+            Relative tolerance on the complex response, |H/G - 1| <= rtol
+            (0.1 is about 0.8 dB and 5.7 degrees).
+
+        Returns
+        -------
+        tuple of float or None
+            (w_lo, w_hi) in rad/s; w_lo = 0 when accurate down to 1e-8 of
+            the Nyquist frequency pi/dt, w_hi <= pi/dt. None when no
+            frequency qualifies or the filter has no target.
+
+        Raises
+        ------
+        ValueError
+            If rtol is not in (0, 1).
+
+        Notes
+        -----
+        Measured, not predicted: the error is evaluated on 401
+        logarithmically spaced frequencies (50 per decade) from
+        1e-8 pi/dt to pi/dt, the longest run within rtol is taken and its
+        edges are refined to 0.07 % in frequency. Cost about 530
+        evaluations of H (O(order) each) and of the target.
+
+        References
+        ----------
+        Book §12.2 (frequency-domain comparison of discretizations with
+        (j omega)^alpha, Figs. 12.4–12.5).
+        """
+        r = check_real("rtol", rtol, gt=0.0, lt=1.0)
+        if self._target is None:
+            return None
+        return measured_band(self, self._target, r)
 
     # ------------------------------------------------------------------ conversion
     def to_control(self) -> Any:

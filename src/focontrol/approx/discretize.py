@@ -30,13 +30,14 @@ import numpy as np
 
 from .._errors import AccuracyWarning, NumericalError
 from .._typing import FloatArray
-from .._validation import check_real
+from .._validation import as_float_array, check_real
 from ..lti import FOTF
 from ._discrete_methods._base import DiscretizationMethod
 from ._discrete_methods.cfe import AlAlaouiCFE, TustinCFE
 from ._discrete_methods.fir import GL, STS, Lubich
 from ._discrete_methods.invariant import IRID, SRID, irid_folpf
 from ._discrete_methods.oustaloup import OustaloupMatched, OustaloupTustin
+from ._filter_checks import pole_verdict
 from .discrete_filter import DiscreteFilter
 
 __all__ = [
@@ -80,9 +81,6 @@ _KW_TO_FIELD = {
     "wh": "wh",
     "L": "L",
 }
-
-#: poles with |p| <= 1 + _MARGINAL count as (marginally) stable
-_MARGINAL = 1e-9
 
 #: orders above which the stability check (polynomial roots) is skipped
 _MAX_ROOT_ORDER = 1200
@@ -143,6 +141,8 @@ def discretize(
     wb: float | None = None,
     wh: float | None = None,
     L: int | None = None,
+    band: tuple[float, float] | None = None,
+    rtol: float = 0.1,
 ) -> DiscreteFilter:
     """Discretize s^alpha (alpha > 0: D^alpha; alpha < 0: I^-alpha).
 
@@ -178,11 +178,21 @@ def discretize(
         pi/(2 dt)).
     L : int, optional
         "irid", "srid": number of response samples fitted (default 200).
+    band : tuple of float, optional
+        (w_lo, w_hi) in rad/s, 0 <= w_lo < w_hi, where the filter must be
+        accurate: an AccuracyWarning is issued when the filter's
+        ``valid_band`` does not cover it.
+    rtol : float, default 0.1
+        Relative tolerance |H(e^{j w dt}) / G(j w) - 1| <= rtol that defines
+        the filter's ``valid_band`` (0.1: about 0.8 dB and 5.7 degrees).
 
     Returns
     -------
     DiscreteFilter
-        Causal filter with sampling period dt.
+        Causal filter with sampling period dt; its ``target`` is alpha or
+        the FOTF, and ``valid_band`` the measured band where it is accurate
+        (for example (7.34, 141.9) rad/s for "tustin-cfe", N = 5, at
+        dt = 0.01 and rtol = 0.1).
 
     Raises
     ------
@@ -191,14 +201,21 @@ def discretize(
     ValueError
         If dt <= 0, alpha is outside the method's range, an option does not
         belong to the method, memory < dt, N < 1, the prewarp frequency is
-        not below Nyquist, or wb >= wh.
+        not below Nyquist, wb >= wh, ``band`` is not 0 <= w_lo < w_hi or
+        rtol is not in (0, 1).
 
     Warns
     -----
     AccuracyWarning
-        If the produced filter is unstable (reported with its largest pole
-        modulus), an Oustaloup band reaches above Nyquist, or an FOTF delay
-        is not a multiple of dt.
+        If the produced filter is unstable (the pole outside the unit
+        circle, its distance |z| - 1 and the growth time of its mode) or
+        marginally stable with a pole on the unit circle other than z = 1;
+        if ``band`` is not inside the filter's ``valid_band`` (with the
+        largest error in ``band``); if an Oustaloup band reaches above
+        Nyquist or an FOTF delay is not a multiple of dt. Poles at z = 1
+        are integral action (integer integrators of the operator, exact in
+        every method) and are never reported; poles cancelled by zeros
+        (common factors of a combined FOTF) neither.
     NumericalError
         (raised) If an FOTF's combined coefficient form deviates by more
         than 1e-3 from the term-wise response (pole clusters of Oustaloup
@@ -233,6 +250,8 @@ def discretize(
         {"memory": memory, "N": N, "prewarp": prewarp, "order": order, "wb": wb, "wh": wh, "L": L},
     )
     d = check_real("dt", dt, gt=0.0)
+    need = _check_band(band)
+    tol = check_real("rtol", rtol, gt=0.0, lt=1.0)
     if isinstance(op, str) or type(op).__module__.startswith("control"):
         from ..lti._coerce import as_fotf
 
@@ -240,7 +259,9 @@ def discretize(
     if isinstance(op, FOTF):
         meth.validate(d)
         filt = _discretize_fotf(op, meth, d)
-        _report_stability(filt)
+        _report_stability(filt, meth)
+        filt._set_target(op, tol)
+        _report_band(filt, need)
         return filt
     if isinstance(op, (bool, np.bool_)) or not isinstance(
         op, (int, float, np.integer, np.floating)
@@ -253,8 +274,45 @@ def discretize(
         )
     meth.validate(d)
     filt = meth._discretize(alpha, d)
-    _report_stability(filt)
+    _report_stability(filt, meth)
+    filt._set_target(alpha, tol)
+    _report_band(filt, need)
     return filt
+
+
+def _check_band(band: Any) -> tuple[float, float] | None:
+    if band is None:
+        return None
+    b = as_float_array("band", band, ndim=1)
+    if b.size != 2 or not 0.0 <= b[0] < b[1]:
+        raise ValueError(
+            f"band must be (w_lo, w_hi) in rad/s with 0 <= w_lo < w_hi, got {b.tolist()}"
+        )
+    return float(b[0]), float(b[1])
+
+
+def _report_band(filt: DiscreteFilter, need: tuple[float, float] | None) -> None:
+    """Warn when the requested band is not inside the measured valid band."""
+    if need is None:
+        return
+    have = filt.valid_band
+    lo, hi = need
+    if have is not None and have[0] <= lo and hi <= have[1]:
+        return
+    wn = math.pi / filt.dt
+    top = min(hi, wn)
+    w = np.geomspace(max(lo, 1e-8 * wn), max(top, max(lo, 1e-8 * wn)), 200)
+    err = filt.relative_error(w)
+    k = int(np.argmax(err))
+    got = "nowhere" if have is None else f"on {have[0]:.4g}–{have[1]:.4g} rad/s"
+    above = f"; {hi:g} rad/s is above the Nyquist frequency {wn:.4g} rad/s" if hi > wn else ""
+    warnings.warn(
+        f"discretized filter ({filt.method}) is accurate to rtol = {filt.band_rtol:g} only "
+        f"{got}, not on the requested band {lo:g}–{hi:g} rad/s: relative error "
+        f"{err[k]:.3g} at {w[k]:.4g} rad/s{above}",
+        AccuracyWarning,
+        stacklevel=3,
+    )
 
 
 def _poly_power(p: FloatArray, n: int) -> FloatArray:
@@ -371,18 +429,15 @@ def _discretize_fotf(sys: FOTF, meth: DiscretizationMethod, dt: float) -> Discre
     return filt
 
 
-def _report_stability(filt: DiscreteFilter) -> None:
+def _report_stability(filt: DiscreteFilter, meth: DiscretizationMethod) -> None:
     if filt.is_fir or filt.order > _MAX_ROOT_ORDER:
         return
     a = filt.a
     if 2.0 * abs(a[0]) > float(np.sum(np.abs(a))):
         return  # diagonally dominant denominator: stable without root finding
-    rho = float(np.max(np.abs(filt.poles()))) if filt.order else 0.0
-    # poles on the unit circle (within 1e-9) are the exact integer-order parts
-    # (z = 1 of an integrator, z = -1 of the Tustin differentiator): not reported
-    if not rho <= 1.0 + _MARGINAL or not math.isfinite(rho):
-        warnings.warn(
-            f"discretized filter ({filt.method}) is unstable: max |pole| = {rho:.6g}",
-            AccuracyWarning,
-            stacklevel=3,
-        )
+    # poles of the method's first-order operator s ~ gb(z^-1)/ga(z^-1) (Tustin: z = -1)
+    ga = np.asarray(meth._generating(filt.dt)[1], dtype=float)
+    own = tuple(complex(r) for r in np.roots(ga)) if ga.size > 1 else ()
+    msg = pole_verdict(filt, own) if filt.order else None
+    if msg is not None:
+        warnings.warn(msg, AccuracyWarning, stacklevel=3)
