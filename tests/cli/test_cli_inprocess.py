@@ -125,8 +125,18 @@ def test_tune_options_reach_the_function(name: str, monkeypatch, capsys) -> None
         assert args == (foc.fotf(G),)
     else:
         assert args == tuple(float(a) for a in argv[: len(args)])
+        assert len(args) == (3 if m.plant == "fopdt" else 2)
     out = json.loads(capsys.readouterr().out)
     assert out["function"] == m.function and out["params"] == {"Kp": 1.0}
+
+
+@pytest.mark.parametrize("name", ["amigo", "fmigo-rule", "ziegler-nichols"])
+def test_tune_rules_take_the_fopdt_plant_as_a_model(name: str, monkeypatch) -> None:
+    calls = []
+    res = foc.TuningResult(foc.fopid(1.0, 1.0, 0.0, 1.0, 1.0), {}, {}, True, "ok")
+    monkeypatch.setattr(focontrol.design, METHODS[name].function, lambda *a: calls.append(a) or res)
+    assert main(["tune", name, "2*exp(-0.5s)/(3s+1)"]) == 0
+    assert calls == [(foc.fotf("2*exp(-0.5s)/(3s+1)"),)]
 
 
 def test_tune_defaults_left_to_the_library(monkeypatch, capsys) -> None:
@@ -155,7 +165,8 @@ def test_tune_defaults_left_to_the_library(monkeypatch, capsys) -> None:
         (["discretize", G, "--dt", "0.01", "--method", "rk4"], "method must be one of"),
         (["discretize", G, "--dt", "-1"], "argument --dt: must be > 0, got -1"),
         (["tune", "fmigo", G, "--ms", "0.5"], "ms must be > 1"),
-        (["tune", "amigo", "1", "x", "2"], "argument L: expected a number, got 'x'"),
+        (["tune", "amigo", "1", "x", "2"], "K L T: expected a number, got 'x'"),
+        (["tune", "amigo", "1", "2"], "PLANT must be one model or the three numbers K L T"),
         (["tune", "newton", G], "invalid choice: 'newton'"),
         (["analyze", "1/(s+"], "MODEL: invalid model string"),
     ],

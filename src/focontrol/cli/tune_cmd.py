@@ -3,9 +3,10 @@
 One sub-command per tuning function, its options mapping the function's
 keyword arguments one to one (an option not given leaves the library's
 default). PLANT is a model (string or JSON file) for the model-based
-methods, the FOPDT parameters ``K L T`` of K e^(-Ls)/(Ts+1) for the rules
-(:func:`focontrol.fmigo_rule`, :func:`focontrol.ziegler_nichols`,
-:func:`focontrol.amigo`) and ``K TAU`` of K/(s(tau s + 1)) for
+methods; for the rules (:func:`focontrol.fmigo_rule`,
+:func:`focontrol.ziegler_nichols`, :func:`focontrol.amigo`) the FOPDT plant
+K e^(-Ls)/(Ts+1) as a model or its parameters ``K L T``; ``K TAU`` of
+K/(s(tau s + 1)) for
 :func:`focontrol.tune_fopd_motion`. The result is the
 :class:`focontrol.TuningResult`: controller, parameters, the specifications
 re-measured on the exact loop, success and message; ``--save FILE`` stores
@@ -190,14 +191,11 @@ METHODS: dict[str, TuneMethod] = {
         "fopdt",
         "AMIGO PI/PID rules for K e^(-Ls)/(Ts+1) (Book §5.2)",
         (_Opt("--structure", "structure", _STRUCT.format("pi or pid"), type=str),),
-        "1 0.5 2",
+        '"exp(-0.5s)/(2s+1)"',
     ),
 }
 
-_PLANT_ARGS = {
-    "fopdt": (("K", "static gain"), ("L", "dead time, s"), ("T", "time constant, s")),
-    "motion": (("K", "plant gain"), ("tau", "time constant, s")),
-}
+_PLANT_ARGS = {"motion": (("K", "plant gain"), ("tau", "time constant, s"))}
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -210,7 +208,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "lists the method's options.",
         examples="\n".join(f"focontrol tune {n} {m.example}" for n, m in METHODS.items()),
     )
-    methods = tune.add_subparsers(dest="method", required=True, metavar="METHOD")
+    methods = tune.add_subparsers(dest="tune_method", required=True, metavar="METHOD")
     for name, m in METHODS.items():
         p = add_command(
             methods,
@@ -222,6 +220,14 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         )
         if m.plant == "model":
             p.add_argument("plant", metavar="PLANT", help="plant model (string or JSON file)")
+        elif m.plant == "fopdt":
+            p.add_argument(
+                "plant",
+                nargs="+",
+                metavar="PLANT",
+                help="the FOPDT plant K exp(-Ls)/(Ts+1) as a model (string or JSON file), "
+                "or its parameters K L T (gain, dead time in s, time constant in s)",
+            )
         for arg, help_ in _PLANT_ARGS.get(m.plant, ()):
             p.add_argument(arg, type=number, help=help_)
         for o in m.options:
@@ -245,6 +251,20 @@ def _kwargs(m: TuneMethod, args: argparse.Namespace) -> dict[str, Any]:
     return kw
 
 
+def _fopdt(words: list[str]) -> list[Any]:
+    """[model] for one word, [K, L, T] for three numbers."""
+    if len(words) == 1:
+        return [load_model(words[0], "PLANT")]
+    if len(words) != 3:
+        raise CLIError(
+            f"PLANT must be one model or the three numbers K L T, got {len(words)} words"
+        )
+    try:
+        return [number(w) for w in words]
+    except argparse.ArgumentTypeError as exc:
+        raise CLIError(f"K L T: {exc}") from exc
+
+
 def _text(name: str, res: Any) -> str:
     lines = [
         f"method      {name}",
@@ -264,16 +284,22 @@ def run(args: argparse.Namespace) -> int:
     m: TuneMethod = args.tune
     fn = getattr(design, m.function)
     kw = _kwargs(m, args)
+    plant = None
     if m.plant == "model":
         plant = load_model(args.plant, "PLANT")
         head: list[Any] = [plant]
+    elif m.plant == "fopdt":
+        head = _fopdt(args.plant)
+        plant = head[0] if len(head) == 1 else None
     else:
         head = [getattr(args, a) for a, _ in _PLANT_ARGS[m.plant]]
-        plant = None
     if m.function == "tune_optimal":
         res = _optimal(fn, head, kw, args)
     else:
-        with Progress(args, total=None, desc=f"tune {args.method}", delay=0.5) as bar, bar.busy():
+        with (
+            Progress(args, total=None, desc=f"tune {args.tune_method}", delay=0.5) as bar,
+            bar.busy(),
+        ):
             res = fn(*head, **kw)
     if args.save:
         try:
@@ -281,7 +307,7 @@ def run(args: argparse.Namespace) -> int:
         except OSError as exc:
             raise CLIError(f"--save: cannot write {args.save!r}: {exc.strerror or exc}") from exc
     if args.json:
-        data: dict[str, Any] = {"command": "tune", "method": args.method}
+        data: dict[str, Any] = {"command": "tune", "method": args.tune_method}
         data["function"] = m.function
         if plant is not None:
             data["plant"] = model_json(plant)
@@ -294,7 +320,7 @@ def run(args: argparse.Namespace) -> int:
         )
         emit(data)
     else:
-        print(_text(args.method, res))
+        print(_text(args.tune_method, res))
     return 0
 
 
