@@ -265,6 +265,16 @@ def test_analyze_text_names_the_method(capsys) -> None:
     assert "margins    gain" in out and "H-inf" in out and "DC gain    1" in out
 
 
+def test_analyze_reports_what_is_not_defined(capsys) -> None:
+    assert main(["analyze", "exp(0.5s)/(s+1)", "--json"]) == 0  # non-causal
+    out = json.loads(capsys.readouterr().out)
+    assert "non-causal" in out["margins"]["error"] and "non-causal" in out["norms"]["error"]
+    assert out["stability"]["stable"] is False
+    assert main(["analyze", "exp(0.5s)/(s+1)"]) == 0
+    text = capsys.readouterr().out
+    assert "margins    not defined: stability margins are not defined" in text
+
+
 def test_identify_calls_the_library_when_it_exists(tmp_path, monkeypatch, capsys) -> None:
     seen = {}
     model = foc.fotf("1/(s^0.5+1)")

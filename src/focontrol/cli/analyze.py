@@ -51,35 +51,56 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     return p
 
 
+def _margins(model: Any) -> dict[str, Any]:
+    from ..analysis import stability_margins
+
+    gm, pm, sm, wpc, wgc, wms = stability_margins(model)
+    gm_db = 20 * math.log10(gm) if gm > 0 and math.isfinite(gm) else math.inf
+    return {"gm": gm, "gm_db": gm_db, "pm": pm, "sm": sm, "wcg": wpc, "wcp": wgc, "wms": wms}
+
+
+def _norms(model: Any) -> dict[str, Any]:
+    from ..analysis import h2norm, hinfnorm
+
+    hinf, w_peak = hinfnorm(model)
+    return {"hinf": hinf, "hinf_omega": w_peak, "h2": h2norm(model)}
+
+
 def _dcgain(model: Any) -> Any:
     g = model.dcgain()
     arr = np.asarray(g)
     return float(arr) if arr.ndim == 0 and np.isrealobj(arr) else arr
 
 
+def _section(fn: Any, model: Any) -> Any:
+    """``fn(model)``, or ``{"error": message}`` where the quantity is not defined."""
+    try:
+        return fn(model)
+    except ValueError as exc:
+        return {"error": str(exc).splitlines()[0]}
+
+
 def analyze_model(model: Any, bar: Progress | None = None) -> dict[str, Any]:
-    """The analysis of a model as a dict (the JSON of ``analyze`` without figures)."""
-    from ..analysis import h2norm, hinfnorm, stability, stability_margins
+    """The analysis of a model as a dict (the JSON of ``analyze`` without figures).
+
+    A quantity the library declines for this model (margins of a non-causal
+    loop, norms of an improper one, ...) is ``{"error": message}``.
+    """
+    from ..analysis import stability
 
     def step(label: str) -> None:
         if bar is not None:
             bar.stage(label)
-
-    def done() -> None:
-        if bar is not None:
             bar.update()
 
-    step("stability")
+    if bar is not None:
+        bar.stage("stability")
     rep = stability(model)
-    done()
     step("margins")
-    gm, pm, sm, wpc, wgc, wms = stability_margins(model)
-    done()
+    margins = _section(_margins, model)
     step("norms")
-    hinf, w_peak = hinfnorm(model)
-    h2 = h2norm(model)
-    done()
-    gm_db = 20 * math.log10(gm) if gm > 0 and math.isfinite(gm) else math.inf
+    norms = _section(_norms, model)
+    step("DC gain")
     out: dict[str, Any] = {
         "command": "analyze",
         "model": model_json(model),
@@ -93,17 +114,9 @@ def analyze_model(model: Any, bar: Progress | None = None) -> dict[str, Any]:
             "message": rep.message,
         },
         "poles": np.asarray(rep.poles),
-        "margins": {
-            "gm": gm,
-            "gm_db": gm_db,
-            "pm": pm,
-            "sm": sm,
-            "wcg": wpc,
-            "wcp": wgc,
-            "wms": wms,
-        },
-        "norms": {"hinf": hinf, "hinf_omega": w_peak, "h2": h2},
-        "dcgain": _dcgain(model),
+        "margins": margins,
+        "norms": norms,
+        "dcgain": _section(_dcgain, model),
     }
     if rep.method == "matignon":
         out["lambda_roots"] = np.asarray(rep.roots)
@@ -142,9 +155,26 @@ def _c(z: complex) -> str:
     return f"{z.real:.6g} {'+' if z.imag >= 0 else '-'} {abs(z.imag):.6g}j"
 
 
+def _at(w: float, what: str) -> str:
+    return f"at {w:.6g} rad/s" if math.isfinite(w) else f"(no {what})"
+
+
+def _margin_lines(m: dict[str, Any]) -> list[str]:
+    if "error" in m:
+        return [f"margins    not defined: {m['error']}"]
+    return [
+        f"margins    gain {m['gm']:.6g} ({m['gm_db']:.4g} dB) {_at(m['wcg'], 'phase crossover')}; "
+        f"phase {m['pm']:.6g} deg {_at(m['wcp'], 'gain crossover')}",
+        f"           stability margin {m['sm']:.6g} {_at(m['wms'], 'minimum of |1 + L|')} "
+        "(MODEL read as the loop L(s))",
+    ]
+
+
 def _text(res: dict[str, Any]) -> str:
-    st, m, n = res["stability"], res["margins"], res["norms"]
+    st, n, dc = res["stability"], res["norms"], res["dcgain"]
     verdict = "stable" if st["stable"] else ("marginally stable" if st["marginal"] else "UNSTABLE")
+    if st["method"] == "not-defined":
+        verdict = "not defined"
     how = st["method"] + (f", q = {st['q']:g}" if st["q"] is not None else "")
     poles = ", ".join(_c(complex(p)) for p in res["poles"]) or "none found"
     lines = [
@@ -152,14 +182,11 @@ def _text(res: dict[str, Any]) -> str:
         f"stability  {verdict} ({how})",
         f"           {st['message']}",
         f"poles      {poles}",
-        f"margins    gain {m['gm']:.6g} ({m['gm_db']:.4g} dB) at {m['wcg']:.6g} rad/s; "
-        f"phase {m['pm']:.6g} deg at {m['wcp']:.6g} rad/s",
-        f"           stability margin {m['sm']:.6g} at {m['wms']:.6g} rad/s "
-        "(MODEL read as the loop L(s))",
-        f"norms      H-inf {n['hinf']:.6g} at {n['hinf_omega']:.6g} rad/s; H2 {n['h2']:.6g}",
-        f"DC gain    {res['dcgain']:.6g}"
-        if isinstance(res["dcgain"], float)
-        else f"DC gain    {res['dcgain']}",
+        *_margin_lines(res["margins"]),
+        f"norms      not defined: {n['error']}"
+        if "error" in n
+        else f"norms      H-inf {n['hinf']:.6g} {_at(n['hinf_omega'], 'peak')}; H2 {n['h2']:.6g}",
+        f"DC gain    {dc:.6g}" if isinstance(dc, float) else f"DC gain    {dc}",
     ]
     if res.get("figures"):
         lines.append("figures    " + ", ".join(res["figures"]))
@@ -169,7 +196,7 @@ def _text(res: dict[str, Any]) -> str:
 def run(args: argparse.Namespace) -> int:
     """Analyze MODEL and print the result."""
     model = load_model(args.model)
-    total = 3 + (len(_FIGURES) if args.plot else 0)
+    total = 4 + (len(_FIGURES) if args.plot else 0)
     with Progress(args, total=total, desc="analyze", unit="step", delay=0.5) as bar, bar.busy():
         res = analyze_model(model, bar)
         if args.plot:
