@@ -3,7 +3,11 @@
 Each function evaluates the exact response with
 :func:`focontrol.analysis.frequency_response` (an FRD) and hands it to
 python-control's plot of the same name (Book §13.2.5: ``bode``,
-``nyquist`` and ``nichols`` overloads plot the ``frd`` object).
+``nyquist`` and ``nichols`` overloads plot the ``frd`` object). Two things
+are focontrol's own: the phase curves (Bode, Nichols) are the exact
+principal-branch phase anchored at the low-frequency asymptote, and the
+Nyquist encirclement count comes from the argument principle instead of
+the sampled curve. Legends show the FRD ``sysname`` (the model string).
 """
 
 from __future__ import annotations
