@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import inspect
 import json
+import shlex
 import sys
 import types
 import warnings
@@ -52,6 +53,21 @@ def test_every_command_is_registered_with_an_example() -> None:
         assert "examples:" in text and f"focontrol {name}" in text, name
         for opt in ("--json", "--debug", "--progress"):
             assert opt in text, (name, opt)
+
+
+def test_help_examples_parse() -> None:
+    parser = build_parser()
+    cmds = _subparsers(parser)
+    nested = [*cmds.values(), *_subparsers(cmds["tune"]).values()]
+    examples = [parser.epilog or ""] + [p.epilog or "" for p in nested]
+    lines = [ln.split("#")[0] for text in examples for ln in text.splitlines()]
+    argvs = [shlex.split(ln)[1:] for ln in lines if ln.strip().startswith("focontrol ")]
+    assert len(argvs) > 40
+    for argv in argvs:
+        if "COMMAND" in argv:
+            continue
+        args = parser.parse_args(argv)  # SystemExit(2) here would fail the test
+        assert callable(args.func), argv
 
 
 # one command line per tuning method giving every option, and the call it must make
