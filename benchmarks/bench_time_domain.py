@@ -14,6 +14,10 @@
    right-hand side; a step is a cumulative sum), N = 1e4, 2e4, against the same loop.
 4. ``DiscreteFOSS.simulate`` (Schur basis + Toeplitz solves) against the book's
    recursion (3.109) written as a loop, scalar a = -1, alpha = 0.5.
+5. Default calls (no method, no order): sample count, time and error against
+   ``method="exact"`` on about 300 points, for the FOPID loops of issue 10
+   (near-marginal, poles -0.006 +- 1.46j, and unstable) and two delayed
+   models whose default grid used to ignore its cap.
 
 Run: ``.venv/bin/python benchmarks/bench_time_domain.py``.
 """
@@ -118,6 +122,35 @@ def main() -> None:
             tl = loop_d * (n / 10_000) ** 2
             print(f"N={n:8d}: simulate {ts:.3f} s, loop ~{tl:.0f} s (extrapolated), "
                   f"ratio ~{tl / ts:.0f}")
+
+    defaults()
+
+
+def defaults() -> None:
+    """Default step/impulse responses: grid size, time and accuracy (item 5)."""
+    print("\n== default calls: N, time (best of 3), max error / max |exact| on ~300 points ==")
+    g3 = foc.fotf("1/(0.8s^2.2+0.5s^0.9+1)")
+    marginal = foc.feedback(foc.fopid(0.5, 0.3, 0.1, 0.8, 0.6) * g3)
+    cases = [
+        ("near-marginal loop, tfinal 30", marginal, 30.0),
+        ("unstable loop, tfinal 30", foc.feedback(foc.fopid(2.5, 0.3, 0.1, 0.8, 0.6) * g3), 30.0),
+        ("near-marginal loop, default grid", marginal, None),
+    ]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for name, g, tf in cases:
+            for fn in (foc.step_response, foc.impulse_response):
+                t, r = best_of(lambda fn=fn, g=g, tf=tf: fn(g, tf), 3)
+                idx = np.arange(1, r.time.size, max(1, r.time.size // 300))
+                ref = fn(g, r.time[idx], method="exact").outputs
+                err = np.max(np.abs(np.asarray(r.outputs)[idx] - ref)) / np.max(np.abs(ref))
+                print(f"{name:34s} {fn.__name__:17s} N={r.time.size:6d} {r.method} "
+                      f"p={r.order} {t:.3f} s, error {err:.1e}")
+        rnd = "(0.5346s^0.7+0.0644s^0.6)/(0.31s^2+0.1244s^0.4+0.0024s^0.3)*exp(-1.08s)"
+        for model, meth in (("exp(-0.01s)/(s^0.5+0.001)", "gl"), (rnd, "gl"), (rnd, "exact")):
+            t, r = best_of(lambda model=model, meth=meth: foc.step_response(foc.fotf(model),
+                                                                            method=meth), 1)
+            print(f"step_response({model[:24]}..., method={meth!r}): N={r.time.size}, {t:.2f} s")
 
 
 if __name__ == "__main__":
