@@ -36,7 +36,7 @@ def test_paper_study_rows_match_direct_runs() -> None:
 
 
 def test_paper_study_heatmap() -> None:
-    from focontrol.plot.sweep_figures import pidk_heatmap
+    from focontrol.plot import pidk_heatmap
 
     df = foc.sweep.paper_pidk_study({"k": [0.4, 0.8], "memory": [5]}, duration=0.05,
                                     progress=False)  # fmt: skip
@@ -140,7 +140,7 @@ def test_robustness_study_default_design_and_summary() -> None:
     assert list(s.index) == ["overshoot", "settling_time", "pm", "gm"]
     assert s.loc["pm", "count"] == 3 and s.attrs["stable_fraction"] == 1.0
     assert s.loc["pm", "min"] <= s.loc["pm", "median"] <= s.loc["pm", "max"]
-    from focontrol.plot.sweep_figures import robustness_histograms
+    from focontrol.plot import robustness_histograms
 
     _fig, axes = robustness_histograms(df)
     assert len(axes) == 3

@@ -123,6 +123,14 @@ def _distributed() -> Any:
         ) from exc
 
 
+def _cpus() -> int:
+    """CPUs this process may use (the affinity mask where the OS has one)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - macOS, Windows
+        return os.cpu_count() or 1
+
+
 def _client(scheduler: Any) -> tuple[Any, list[Any]]:
     """(client, objects to close afterwards) for "local", an address or a Client."""
     distributed = _distributed()
@@ -130,7 +138,7 @@ def _client(scheduler: Any) -> tuple[Any, list[Any]]:
         return scheduler, []
     if scheduler == "local":
         cluster = distributed.LocalCluster(
-            n_workers=os.cpu_count() or 1,
+            n_workers=_cpus(),
             threads_per_worker=1,
             processes=True,
             dashboard_address=None,
