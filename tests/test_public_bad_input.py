@@ -28,8 +28,11 @@ def test_gl_weights_rejects_n() -> None:
 
 
 def test_impulse_response_rejects_timepts() -> None:
-    with pytest.raises(ValueError, match="timepts must be uniformly spaced"):
-        foc.impulse_response(G, [0.0, 0.1, 0.3])
+    # any increasing times go to the exact method; gl needs a uniform grid from 0
+    with pytest.raises(ValueError, match="timepts must be a uniform grid from 0 for method='gl'"):
+        foc.impulse_response(G, [0.0, 0.1, 0.3], method="gl")
+    with pytest.raises(ValueError, match="timepts must be increasing times >= 0"):
+        foc.impulse_response(G, [0.0, 0.3, 0.1])
 
 
 def test_impulse_response_rejects_method() -> None:

@@ -2,8 +2,8 @@
 
 The toolbox of Monje, Chen, Vinagre, Xue and Feliu, *Fractional-order Systems
 and Controls* (2010), and the sampling-time-scaling discretization of discrete
-FO controllers, in Python with python-control's conventions. See DESIGN.md
-for the layout; every name listed in ``__all__`` is public API.
+FO controllers, in Python with python-control's conventions. See docs/index.md
+and docs/conventions.md for the layout; every name listed in ``__all__`` is public API.
 
 HOW TO EXPORT A NAME (developers): ``special``, ``calculus`` and ``fode`` do
 not import python-control or matplotlib and are imported eagerly below. Every

@@ -248,7 +248,7 @@ def check_uniform_grid(name: str, t: Any, *, rtol: float = 1e-9) -> tuple[FloatA
     name : str
         Argument name used in the error message.
     t : array_like
-        Time points t_k = k*h (DESIGN §2).
+        Time points t_k = k*h (see docs/conventions.md, time grids).
     rtol : float, default 1e-9
         Relative tolerance on the spacing.
 

@@ -99,7 +99,7 @@ def test_transition_matrices_closed_forms_and_solution_formula() -> None:
     np.testing.assert_allclose(phi[3], G @ G @ G - 2 * c[2] * G - c[3] * np.eye(3), atol=1e-13)
     for k in (5, 17, N):
         np.testing.assert_allclose(A @ phi[k], phi[k] @ A, atol=1e-12)  # polynomial in A
-    # (3.130), with the corrected order Phi(.) B T^alpha u (spec §4 item 18)
+    # (3.130), with the corrected order Phi(.) B T^alpha u (docs/errata.md E1.18)
     u = rng.normal(size=(1, N + 1))
     x0 = rng.normal(size=3)
     xs = sys.simulate(u, x0, semantics="rl").states
@@ -141,7 +141,7 @@ def test_stability_criterion1_at_l400() -> None:
 
 
 def test_stability_exact_test() -> None:
-    # spec §1.30: a = -3, T = 1, alpha = 0.5 is unstable (rho = 2.541)
+    # Book §3.7, recomputed: a = -3, T = 1, alpha = 0.5 is unstable (rho = 2.541)
     rep = _scalar(-3.0, 0.5, 1.0).stability(L=50)
     assert not rep.stable
     assert rep.criterion1_radius == pytest.approx(2.541, abs=1e-3)

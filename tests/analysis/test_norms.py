@@ -36,7 +36,7 @@ def _h2_mpmath(G: FOTF, breaks: list[float]) -> float:
 
 
 def test_h2norm_chapter13_example17_is_the_norm_not_its_square() -> None:
-    """Book Ex. 17 prints 7.3808 = ||G||_2^2 (spec/ch13.md §4 item 24): ||G||_2 = 2.71676."""
+    """Book Ex. 17 prints 7.3808 = ||G||_2^2 (docs/errata.md E13.24): ||G||_2 = 2.71676."""
     val = foc.h2norm(EX14)
     assert val == pytest.approx(2.71676, abs=5e-6)
     assert val**2 == pytest.approx(7.3808, abs=5e-5)

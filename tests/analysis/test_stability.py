@@ -44,7 +44,7 @@ def test_stability_chapter2_example1_stable_for_every_gain(K: float) -> None:
 
 
 def test_stability_chapter2_example2_corrected_poles() -> None:
-    """Book Ex. 2 with errata spec/ch01-03.md §4 item 1: s = -0.25 +- j2.2361 (K = 1)."""
+    """Book Ex. 2 with docs/errata.md E1.1: s = -0.25 +- j2.2361 (K = 1)."""
     G = foc.fotf("1/(s-2s^0.5+1.25)")
     assert not foc.is_stable(G)  # two unstable open-loop lambda-poles 1 +- 0.5j
     np.testing.assert_allclose(np.sort_complex(foc.stability(G).roots), [1 - 0.5j, 1 + 0.5j])
@@ -162,7 +162,7 @@ def test_stability_chapter13_example14_exact_orders() -> None:
 
 
 def test_stability_chapter13_example14_with_alpha_001_base() -> None:
-    """MATLAB's isstable with a0 = 0.01 truncates the orders (spec/ch13.md §4 item 22)."""
+    """MATLAB's isstable with a0 = 0.01 truncates the orders (docs/errata.md E13.22)."""
     G = FOTF([-2, -4], [0.63, 0], [2, 3.8, 2.6, 2.5, 1.5], [3.50, 2.42, 1.79, 1.31, 0])
     a, b = _both(G)
     assert a.q == pytest.approx(0.01) and a.roots.size == 350

@@ -90,7 +90,7 @@ _EX9 = "1/(s^2.3+3.2s^1.4+2.4s^0.9+1)"
 
 def test_approximate_book_example_3() -> None:
     # Book Example 3, N = 4, [1e-3, 1e3]: Oustaloup shifts the DC gain to
-    # 0.304 (spec/ch12.md §1.2); the modified filter keeps it (§1.3) and
+    # 0.304 (Book §12.1.2); the modified filter keeps it (§12.1.3) and
     # fits much better over the band
     G = foc.fotf(_EX3)
     H1 = foc.approximate(G, "oustaloup", 1e-3, 1e3, 4)
@@ -116,7 +116,7 @@ def test_approximate_book_example_8_model() -> None:
     den = np.asarray(H.den[0][0])
     assert num.size - 1 == 20 and den.size - 1 == 23
     # leading coefficients as printed (the book's low-order ones are
-    # numerically degraded, spec/ch12.md §0)
+    # numerically degraded, Book §12.4 Example 8)
     np.testing.assert_allclose(num[:4], [39.97, 7.68e4, 5.16e7, 1.53e10], rtol=3e-3)
     np.testing.assert_allclose(den[:4], [1, 2211, 1.782e6, 6.524e8], rtol=1e-3)
     assert H.dcgain() == pytest.approx(1.7327, abs=5e-5)  # vs exact 2/1.2
@@ -128,7 +128,7 @@ def test_approximate_book_example_8_model() -> None:
 
 def test_approximate_book_example_9_dc_gain() -> None:
     H = foc.approximate(foc.fotf(_EX9), "oustaloup", 1e-3, 1e3, 5)
-    assert H.dcgain() == pytest.approx(0.99523, abs=1e-5)  # spec/ch12.md §1.2
+    assert H.dcgain() == pytest.approx(0.99523, abs=1e-5)  # Book §12.1.2
 
 
 @pytest.mark.parametrize(

@@ -84,7 +84,7 @@ def test_carlson_rejects_w0() -> None:
 
 
 def test_matsuda_book_example_1_h4() -> None:
-    # Book Example 1, H4; nine points on [0.1, 10] (spec/ch12.md §1.1)
+    # Book Example 1, H4; nine points on [0.1, 10] (Book §12.1.1)
     G = foc.matsuda(-0.5, 0.1, 10, N=4)
     num = np.asarray(G.num[0][0]) / G.den[0][0][0]
     den = np.asarray(G.den[0][0]) / G.den[0][0][0]

@@ -31,8 +31,8 @@ def test_pade_binomial_matches_scipy_pade(beta: float, n: int) -> None:
 
 
 def test_cfe_book_example_1_h1() -> None:
-    # Book Example 1, "low-frequency CFE" H1 (0.478 read 0.480: spec/ch12.md
-    # §4 item 11); it is the high-frequency CFE of (s + 0.1)**-0.5
+    # Book Example 1, "low-frequency CFE" H1 (0.478 read 0.480: docs/errata.md
+    # E12.11); it is the high-frequency CFE of (s + 0.1)**-0.5
     num, den = monic(foc.cfe(-0.5, w0=0.1, N=4, kind="high"))
     np.testing.assert_allclose(num, [0.351, 1.405, 0.843, 0.157, 0.009], rtol=2e-3, atol=5e-4)
     np.testing.assert_allclose(den, [1, 1.333, 0.480, 0.064, 0.002844], rtol=1e-3)
@@ -50,7 +50,7 @@ def test_cfe_book_example_1_h2() -> None:
 
 
 def test_cfe_center_equals_carlson_for_half() -> None:
-    # spec/ch12.md §1.1: Padé of (1 + y)**-0.5 with y = s - 1 is Carlson's H3
+    # Book §12.1.1: Padé of (1 + y)**-0.5 with y = s - 1 is Carlson's H3
     G = foc.cfe(-0.5, 1.0, 4, kind="center")
     H = foc.carlson(-0.5, 1.0, 2)
     s = 1j * np.logspace(-3, 3, 31)

@@ -177,7 +177,7 @@ def test_sts_integral_matches_eq23_by_quadrature(a: float) -> None:
     ],
 )
 def test_sts_coefficients_match_spec_vectors(alpha: float, c: list[float], pref: float) -> None:
-    # spec/ch17-18_appendix_paper.md §1.A.10 test vectors (eq. (34) with index j)
+    # paper eq. (34) with index j (docs/errata.md P-15), vectors computed by hand
     f = discretize(alpha, 1e-3, method="sts", N=5)
     np.testing.assert_allclose(f.b / f.b[0], c, atol=5e-9)
     assert f.b[0] == pytest.approx(pref, rel=1e-7)
@@ -246,7 +246,7 @@ def test_fir_methods_observed_order(method: str, kw: dict, m: int, expected: int
 
 
 def test_sts_step_response_time_domain_error() -> None:
-    # spec §1.A.4: D^0.5(ramp) at t = 1, T = 1e-3 is 1.128097 vs 1/Gamma(1.5) = 1.128379
+    # the paper eq. (24): D^0.5(ramp) at t = 1, T = 1e-3 is 1.128097 vs 1/Gamma(1.5) = 1.128379
     T = 1e-3
     t = np.arange(1001) * T
     y = discretize(0.5, T, method="sts", N=1000).lfilter(t)[-1]
@@ -299,7 +299,7 @@ def test_tustin_cfe_poles_and_zeros_real_inside_unit_circle() -> None:
 
 
 def test_book_example4_oustaloup_prewarped_tustin() -> None:
-    # Book Example 4 with T = 0.1 s (spec/ch12.md §4 item 7); wh = 100 > Nyquist 31.4 warns
+    # Book Example 4 with T = 0.1 s (docs/errata.md E12.7); wh = 100 > Nyquist 31.4 warns
     with pytest.warns(foc.AccuracyWarning, match="Nyquist"):
         f = discretize(-0.5, 0.1, method="oustaloup-tustin", N=4, wb=1e-2, wh=1e2, prewarp=1.0)
     np.testing.assert_allclose(f.b, [0.2425, -0.491, 0.2033, 0.106, -0.06079], rtol=2e-3)
@@ -307,7 +307,7 @@ def test_book_example4_oustaloup_prewarped_tustin() -> None:
 
 
 def test_book_example5_irid_and_srid_with_sqrt_t_correction() -> None:
-    # Book Example 5; printed numerators are the correct ones times sqrt(T) (spec §4 item 8)
+    # Book Example 5; printed numerators are the correct ones times sqrt(T) (docs/errata.md E12.8)
     T = 0.1
     g1 = discretize(-0.5, T, method="irid", N=5)
     np.testing.assert_allclose(
@@ -335,7 +335,7 @@ def test_book_example6_irid_folpf() -> None:
     b = 2**-0.4 * G1.b
     np.testing.assert_allclose(b, [0.2377, -0.4202, 0.2216, -0.02977, -0.00138], rtol=2e-3)
     np.testing.assert_allclose(G1.a, [1, -2.222, 1.663, -0.4636, 0.03388], rtol=2e-3)
-    # DC gain of the full-precision fit 0.769 (spec §1.7), exact 2^-0.4 = 0.758
+    # DC gain of the full-precision fit 0.769 (Book Example 5, recomputed), exact 2^-0.4 = 0.758
     assert 2**-0.4 * G1.dcgain() == pytest.approx(0.7694, abs=1e-3)
 
 

@@ -58,14 +58,14 @@ def test_fit_frequency_discrete_unequal_orders() -> None:
 
 def test_fit_frequency_book_invfreqs_example() -> None:
     # Book §12.3.1: s**-0.5, w = logspace(-2, 2, 100), orders 4/4, invfreqs
-    # (Levy, non-iterative; spec/ch12.md §1.8)
+    # (Levy, non-iterative; docs/errata.md E12.13)
     w = np.logspace(-2, 2, 100)
     H = 1.0 / (1j * w) ** 0.5
     G = foc.fit_frequency(w, H, 4, 4, iterations=0)
     n, d = monic(G)
     np.testing.assert_allclose(n, [0.02889, 17.08, 1102, 1.027e4, 4567], rtol=6e-4)
     np.testing.assert_allclose(d, [1, 172.1, 4378, 1.148e4, 459.8], rtol=6e-4)
-    # unweighted equation error favours high frequencies (spec/ch12.md §1.8)
+    # unweighted equation error favours high frequencies (docs/errata.md E12.13)
     ratio = G(1j * w) / H
     assert np.angle(ratio[0], deg=True) == pytest.approx(32.3, abs=0.1)
     assert np.max(np.abs(20 * np.log10(np.abs(ratio[w > 10])))) < 0.11

@@ -124,7 +124,7 @@ def test_oustaloup_refined_structure(alpha: float) -> None:
     num, den = np.asarray(G.num[0][0]), np.asarray(G.den[0][0])
     hf = num[0] / den[0]
     np.testing.assert_allclose(hf, (d * wh / b) ** alpha / (1 - alpha), rtol=1e-10)
-    # equals (d/b)**alpha * second-order factor * Oustaloup (spec/ch12.md §1.3)
+    # equals (d/b)**alpha * second-order factor * Oustaloup (Book §12.1.3)
     s = 1j * np.logspace(-4, 4, 17)
     fac = (d * s**2 + b * wh * s) / (d * (1 - alpha) * s**2 + b * wh * s + d * alpha)
     ref = (d / b) ** alpha * fac * foc.oustaloup(alpha, wb, wh, N)(s)
@@ -132,7 +132,7 @@ def test_oustaloup_refined_structure(alpha: float) -> None:
 
 
 def test_oustaloup_refined_spec_figures() -> None:
-    # spec/ch12.md §1.3: s**0.5, N = 4, [1e-3, 1e3]: 1.48 dB / 8.0 deg
+    # Book §12.1.3, recomputed: s**0.5, N = 4, [1e-3, 1e3]: 1.48 dB / 8.0 deg
     # against Oustaloup's 1.01 dB / 25.8 deg (phase 38.4 deg at the centre)
     w = np.logspace(-3, 3, 3001)
     mag_r, ph_r = _errors(foc.oustaloup_refined(0.5, 1e-3, 1e3, 4), 0.5, w)

@@ -34,7 +34,7 @@ def _lyap_h2(G: control.TransferFunction) -> float:
 
 
 def _astrom_h2(num: np.ndarray, den: np.ndarray) -> float:
-    """Åström's recursion, corrected (spec/ch12.md §1.9 and §4 item 3)."""
+    """Åström's recursion, corrected (docs/errata.md E12.2-3)."""
     a = np.asarray(den, dtype=float).copy()
     n = a.size - 1
     b = np.r_[np.zeros(n - np.asarray(num).size), np.asarray(num, dtype=float)]
@@ -165,7 +165,7 @@ def test_quadrature_power_law_tail() -> None:
 def test_reduce_h2_book_example_8_criteria_reproduced(ghat8: control.TransferFunction) -> None:
     # the book's own criterion (||(Ghat - G_k)/s||_2, DC matched) of its models,
     # by our quadrature and by an independent 60-digit Åström recursion:
-    # 1.0417 (G3) and 0.3231 (G4) as recomputed in spec/ch12.md §0
+    # 1.0417 (G3) and 0.3231 (G4)
     dc = float(ghat8.dcgain())
     expected = {(2, 3): 1.19781, (3, 4): 1.0417, (4, 5): 0.3231}
     for key, value in expected.items():
@@ -187,8 +187,8 @@ def test_reduce_h2_book_example_8_converged(
     ghat8: control.TransferFunction, key: tuple[int, int], ours: float
 ) -> None:
     # converged optimum of the book's criterion on the book's model: at most
-    # the book's value (its G3, G4 are early Nelder-Mead stops; spec/ch12.md
-    # §0 gives 0.2276 and 0.01608)
+    # the book's value (its G3, G4 are early Nelder-Mead stops, docs/errata.md
+    # E12.5; converged: 0.2276 and 0.01608)
     dc = float(ghat8.dcgain())
     book = _mp_step_criterion(ghat8, _book_model(key, dc))
     r = foc.reduce_h2(ghat8, *key, criterion="step")
@@ -219,7 +219,7 @@ def test_reduce_h2_exact_fotf_beats_book(key: tuple[int, int]) -> None:
 
 def test_reduce_h2_book_example_9_folpd() -> None:
     # opt_app(G, 0, 1, 1) on the Oustaloup model: K = 0.99523 (DC matched),
-    # T = 3.5014, L = 0.634 (the book prints 1.634: spec/ch12.md §4 item 9)
+    # T = 3.5014, L = 0.634 (the book prints 1.634: docs/errata.md E12.9)
     Gh = foc.approximate(foc.fotf(_EX9), "oustaloup", 1e-3, 1e3, 5)
     r = foc.reduce_h2(Gh, 0, 1, delay=True, criterion="step")
     assert r.success, r.message

@@ -1,4 +1,4 @@
-"""Tests of the paper's PID^k backlash experiment (paper §5.3-§5.5; spec §1.A.4, §1.A.10, §2.1)."""
+"""Tests of the paper's PID^k backlash experiment (paper §5.3-§5.5; docs/errata.md P-9-P-18)."""
 
 from __future__ import annotations
 
@@ -48,7 +48,7 @@ def _stable(g: foc.FOTF) -> tuple[bool, np.ndarray]:
     ],
 )
 def test_sts_coefficients_spec_vectors(alpha: float, c: list[float], pref: float) -> None:
-    """spec §1.A.10 test vectors (eq. (34) with index j) and the eq. (33) prefactor."""
+    """Hand-computed eq. (34) vectors, index j (docs/errata.md P-15), and the eq. (33) prefactor."""
     b = np.asarray(d_filter(alpha, 5, T).b)
     assert T ** (-alpha) / (2 * gamma(2 - alpha)) == pytest.approx(pref, rel=1e-7)
     assert np.allclose(b / b[0], c, atol=1e-8)
@@ -92,7 +92,7 @@ def test_sts_matrix_causal_toeplitz(alpha: float) -> None:
 
 
 def test_sts_integer_limits() -> None:
-    """alpha -> 1: central difference (1 - z^-2)/(2T) with 0^0 := 0 (spec §4 P-16)."""
+    """alpha -> 1: central difference (1 - z^-2)/(2T) with 0^0 := 0 (docs/errata.md P-16)."""
     b1 = np.asarray(d_filter(1.0, 10, T, integer_realization="sts").b)
     assert np.allclose(b1, [0.5 / T, 0.0, -0.5 / T])
     assert np.allclose(d_filter(1.0, 10, T).b, [1 / T, -1 / T])
@@ -104,7 +104,7 @@ def test_sts_integer_limits() -> None:
 
 # ---------------------------------------------------------------- continuous-time claims
 def test_closed_loop_k1_unstable_printed_gains() -> None:
-    """spec §2.1.6: k = 1 has a real RHP root s = +1127.39 (Ki 18.032), +1145.23 (Ki 72.178)."""
+    """docs/errata.md P-18: k = 1, real RHP root s = +1127.39 (Ki 18.032), +1145.23 (Ki 72.178)."""
     for ki, root in ((18.032, 1127.39), (72.178, 1145.23)):
         g = closed_loop_model(1.0, Kp=0.979, Ki=ki, Kd=-0.003)
         stable, poles = _stable(g)
@@ -136,7 +136,7 @@ def test_closed_loop_model_dc_gain_and_two_inertia() -> None:
 
 
 def test_minor_loop_gain_at_5000() -> None:
-    """spec §2.1.6 minor-loop gains |(Kp + Kd (j w)^k) G(j w)| at 5000 rad/s (printed gains)."""
+    """The paper §5.5 minor-loop gains |(Kp + Kd (j w)^k) G(j w)| at 5000 rad/s (printed gains)."""
     p = torsional_three_inertia()
     for k, mag in ((1.0, 5.22), (0.8, 0.904), (0.6, 0.277), (0.4, 0.315), (0.2, 0.335)):
         g = minor_loop(k, p, Kp=0.979, Kd=-0.003)
@@ -145,7 +145,7 @@ def test_minor_loop_gain_at_5000() -> None:
 
 # ---------------------------------------------------------------- sampled-data claims
 def test_sampled_spectral_radius_conditions() -> None:
-    """spec §2.1.7: the undamped engaged plant at 1 ms is unstable at z = -1 for every k."""
+    """Recomputed: the undamped engaged plant at 1 ms is unstable at z = -1 for every k."""
     paper = torsional_three_inertia(preset="paper")
     for k in (0.99, 0.8, 0.6, 0.4, 0.2, 0.01):
         rho, f = sampled_spectral_radius(k, 100, paper)

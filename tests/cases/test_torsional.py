@@ -13,7 +13,7 @@ JM, JG, JL, KG, KS = 0.0007, 0.0034, 0.0029, 3000.0, 198.49
 
 
 def _eq30(s: complex) -> complex:
-    """Corrected eq. (30) written out independently (spec §4 P-11)."""
+    """Corrected eq. (30) written out independently (docs/errata.md P-11)."""
     num = JG * JL * s**4 + ((KS + KG) * JL + KS * JG) * s**2 + KG * KS
     den = s * (
         JM * JG * JL * s**4 + (KS * (JG + JL) * JM + KG * (JM * JL + JG * JL)) * s**2
@@ -40,7 +40,7 @@ def test_resonances_and_antiresonances() -> None:
     num = [JG * JL, -((KS + KG) * JL + KS * JG), KG * KS]
     assert np.allclose(p.resonances(), np.sqrt(np.sort(np.roots(den).real)), rtol=1e-12)
     assert np.allclose(p.antiresonances(), np.sqrt(np.sort(np.roots(num).real)), rtol=1e-12)
-    # spec §2.1.2 values
+    # values recomputed from the corrected eq. (30)
     assert np.allclose(p.resonances(), [341.507, 2275.580], rtol=1e-5)
     assert np.allclose(p.antiresonances(), [252.760, 972.260], rtol=1e-5)
     # |G| vanishes / blows up there
@@ -59,7 +59,7 @@ def test_linear_model_magnitude(w: float, mag: float) -> None:
     g = G(1j * w)
     assert g == pytest.approx(_eq30(1j * w), rel=1e-12)
     assert g == pytest.approx(_newton_chain(1j * w), rel=1e-10)
-    assert abs(g) == pytest.approx(mag, rel=1e-5)  # spec §2.1.2 test values
+    assert abs(g) == pytest.approx(mag, rel=1e-5)  # recomputed test values
 
 
 def test_linear_model_phase_between_modes() -> None:
@@ -86,7 +86,7 @@ def test_cdm_gains() -> None:
     assert kd == pytest.approx(-0.003, abs=5e-4)  # printed (35), lumped J_M
     assert kd == pytest.approx(5 / 11 * JL - (JM + JG), rel=1e-14)
     assert p.cdm_pid_gains(lumped=False)[2] == pytest.approx(0.000618, abs=1e-6)
-    # CDM indices of the two-inertia I-PD loop: gamma = (2.5, 2, 2) (spec §1.A.9)
+    # CDM indices of the two-inertia I-PD loop: gamma = (2.5, 2, 2) (the paper §5.3)
     jM = JM + JG
     a = [KS * ki, KS * kp, (jM + JL + kd) * KS + JL * ki, JL * kp, JL * (jM + kd)]
     gam = [a[i] ** 2 / (a[i + 1] * a[i - 1]) for i in (1, 2, 3)]

@@ -66,7 +66,7 @@ def test_ideal_loop_has_constant_phase_margin(alpha: float) -> None:
 
 
 def test_flexible_arm_gain_rule_corrected() -> None:
-    # spec/ch14-16.md §2.3: K_c = wc^(2-alpha)/omega_0^2 gives the 6 rad/s crossover
+    # docs/errata.md E14.13: K_c = wc^(2-alpha)/omega_0^2 gives the 6 rad/s crossover
     w0 = math.sqrt(443.597 / (1.9 * 0.866**2))
     alpha = 2 * 76.5 / 180  # 0.85
     kc = 6.0 ** (2 - alpha) / w0**2

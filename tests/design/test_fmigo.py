@@ -10,8 +10,8 @@ import pytest
 import focontrol as foc
 from focontrol.design import fmigo_rule, fopi, ms_circle, tune_fmigo
 
-# Book Table 5.1 (alpha = 1, MIGO), processes identified in spec/ch04-07.md §4
-# item 18; the column printed "K_i" is T_i = Kp/Ki. (plant, ms, Kp, Ti, omega_o,
+# Book Table 5.1 (alpha = 1, MIGO), processes identified in docs/errata.md
+# E4.18; the column printed "K_i" is T_i = Kp/Ki. (plant, ms, Kp, Ti, omega_o,
 # Kp tolerance) -- Kp loosely where the optimum is flat (spec M5.4).
 TABLE_5_1 = [
     pytest.param("1/(s+1)^3", 1.4, 0.633, 1.945, 0.737, 0.01, id="G1"),
@@ -25,7 +25,7 @@ TABLE_5_1 = [
     pytest.param("1/(s+1)^3", 1.8, 1.053, 1.816, 0.827, 0.01, id="G1-Ms1.8"),
     pytest.param("1/(s+1)^3", 2.0, 1.218, 1.779, 0.860, 0.01, id="G1-Ms2.0"),
     # Table 5.4 alpha = 1 (pure delay) and Table 5.5 alpha = 1 with the
-    # corrected Kp = 0.282 (spec/ch04-07.md §4 item 21)
+    # corrected Kp = 0.282 (docs/errata.md E4.21)
     pytest.param("exp(-1s)", 1.4, 0.157, 0.157 / 0.472, 1.73, 0.01, id="delay"),
     pytest.param("exp(-1s)/s", 1.4, 0.282, 0.282 / 0.042, 0.544, 0.01, id="int-delay"),
 ]
@@ -128,13 +128,13 @@ def test_tune_fmigo_combined_circle_bounds_mt() -> None:
 
 
 def test_ms_circle_corrected_values() -> None:
-    # spec/ch04-07.md M5.3 corrected (5.6)-(5.7)
+    # docs/errata.md E4.8-9: corrected (5.6)-(5.7)
     assert ms_circle(1.4, 1.4) == pytest.approx((1.892857142857, 1.607142857143), rel=1e-12)
     assert ms_circle(1.4, 2.0) == pytest.approx((1.142857142857, 0.857142857143), rel=1e-12)
     assert ms_circle(1.4) == (1.0, 1 / 1.4)
 
 
-# Book Table 5.3 F-MIGO rows: (L, T, lam, Kp, Ki); K = 1; spec §0 item 1
+# Book Table 5.3 F-MIGO rows: (L, T, lam, Kp, Ki); K = 1 (Book §5.4.2)
 TABLE_5_3 = [
     pytest.param(1.0, 0.09, 1.1, 0.32, 0.53, id="G1"),
     pytest.param(16.23, 1.76, 1.1, 0.33, 0.032, id="G2"),

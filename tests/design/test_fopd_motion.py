@@ -10,7 +10,7 @@ import pytest
 import focontrol as foc
 from focontrol.design import fopd, tune_fopd_motion
 
-# spec/ch04-07.md §0 item 7 (exact intersection; the book's values are rounded
+# Book §6.3-§6.4 recomputed (exact intersection; the book's values are rounded
 # or read graphically): (tau, wc, pm, mu, Kd, Kp)
 BOOK = [
     pytest.param(0.05, 60.0, 70.0, 0.8593, 0.05340, 84.56, id="simulation-6.4"),

@@ -27,7 +27,7 @@ def _gm_dense(L: foc.FOTF) -> float:
 
 
 def test_tune_fopi_margins_canal_fpi() -> None:
-    # spec/ch14-16.md §0 and §2.4: lam* = 0.373, GM 3.108 at 0.536 rad/s
+    # Book §16.4-§16.5, recomputed: lam* = 0.373, GM 3.108 at 0.536 rad/s
     r = tune_fopi_margins(CANAL, 0.2, 60.0)
     assert r.success, r.message
     assert r.params["lam"] == pytest.approx(0.373, abs=0.01)
@@ -126,7 +126,7 @@ def test_tune_smith_predictor_imcp(
     ("lam", "tau_hat"), [(0.15, 1536.7), (0.2, 1520.0), (0.3, 1487.2), (0.5, 1421.8), (1.0, 1235.8)]
 )
 def test_tune_smith_predictor_delay_limit_curve(lam: float, tau_hat: float) -> None:
-    # spec/ch14-16.md §2.5, tau_hat(lam) of the SP-FPI (Fig. 16.34)
+    # Book §16.9, recomputed: tau_hat(lam) of the SP-FPI (Fig. 16.34)
     r = tune_smith_predictor(IMCP, 0.0025, 60.0, structure="fpi", lam=lam)
     assert r.achieved["delay_limit"] == pytest.approx(tau_hat, abs=0.15)
 

@@ -35,7 +35,7 @@ def _dense_specs(L: foc.FOTF, wc: float) -> dict[str, float]:
 
 
 def test_book_controller_7_7_meets_its_specs() -> None:
-    # spec/ch04-07.md §0 item 8: -0.018 dB, 60.08 deg, flat to -0.0003 rad,
+    # Book eq. (7.7), recomputed on the exact response: -0.018 dB, 60.08 deg, flat to -0.0003 rad,
     # |S(j0.001)| = -23.0 dB, |T(j10)| = -40.1 dB
     C = fopid(0.6152, 0.0100, 4.3867, 0.8968, 0.4773)
     L = C * foc.fotf(PLANT)

@@ -86,7 +86,7 @@ def test_objective_saturation_limits_the_control() -> None:
     x = np.array([1.3506, 0.26454, 1.8669])
     j_sat = _Objective(g, "pid", "ft-itae", t, False, (-3.0, 3.0)).cost(x)
     j_lin = _Objective(g, "pid", "ft-itae", t, False, None).cost(x)
-    # spec/ch13.md §4 item 28: Table 13.1's tf = 30 row is a saturated design
+    # docs/errata.md E13.28: Table 13.1's tf = 30 row is a saturated design
     # (ITAE 9.98 printed, ~10.1 here; unconstrained the same gains give ~14.5)
     assert j_sat == pytest.approx(10.0, abs=0.3)
     assert j_lin > j_sat + 3.0
@@ -127,7 +127,7 @@ def test_tune_optimal_ft_itae_saturated_beats_book_controllers() -> None:
         assert r.achieved["ft-itae"] <= obj.cost(np.array(x)) + 1e-9
     xb = np.array([r.params[k] for k in ("Kp", "Ki", "Kd")])
     # Table 13.1's t_f = 30 row (1.3506, 0.26454, 1.8669) is this saturated
-    # design (spec/ch13.md §4 item 28): the gains agree to ~1 %
+    # design (docs/errata.md E13.28): the gains agree to ~1 %
     assert xb == pytest.approx([1.3506, 0.26454, 1.8669], rel=0.02)
     for i in range(3):
         for d in (-0.02, 0.02):

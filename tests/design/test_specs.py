@@ -69,7 +69,7 @@ def test_measure_loop_against_brute_force() -> None:
     assert m["wcp"] == pytest.approx(w[i], rel=1e-4)
     assert m["pm"] == pytest.approx(math.degrees(np.angle(v[i])) + 180, abs=0.01)
     assert m["stable"]
-    # Table 5.3's F-MIGO G1 gains: Ms 1.54 exactly (printed 1.4, spec §4 item 19)
+    # Table 5.3's F-MIGO G1 gains: Ms 1.54 exactly (printed 1.4, docs/errata.md E4.19)
     assert m["ms"] == pytest.approx(1.539, abs=1e-3)
     t = np.linspace(0, 60, 60001)
     e = foc.step_response(closed_loops(L)[0], t, method="gl").outputs

@@ -23,7 +23,7 @@ def _pow(s: np.ndarray, a: float) -> np.ndarray:
 
 # ----------------------------------------------------------------- Book Ch. 13
 def test_book_ex10_display_has_fraction_bar_and_delay() -> None:
-    # Book Example 13.10; the listing printed spaces for the bar (spec/ch13.md §4 item 13)
+    # Book Example 13.10; the listing printed spaces for the bar (docs/errata.md E13.13)
     G = FOTF([0.8, 2], [1.2, 0], [1.1, 1.9, 0.4], [1.8, 0.5, 0], 0.5)
     lines = str(G).split("\n")
     assert lines[0].strip() == "0.8s^1.2 + 2"
@@ -43,7 +43,7 @@ def test_book_ex11_fopid_algebra() -> None:
 
 
 def test_book_ex12_product_of_factors() -> None:
-    # Book Example 13.12, with s = fotf('s') (the book writes tf('s'), spec/ch13.md §4 item 19)
+    # Book Example 13.12, with s = fotf('s') (the book writes tf('s'), docs/errata.md E13.19)
     s = FOTF.s
     G = (s**0.3 + 3) ** 2 / (s**0.2 + 2) / (s**0.4 + 4) / (s**0.4 + 3)
     assert G.num.isclose(FPoly([1, 6, 9], [0.6, 0.3, 0]), rtol=1e-15)
@@ -78,7 +78,7 @@ def test_plus_accepts_different_delays() -> None:
 
 
 def test_division_by_delayed_model_is_exact() -> None:
-    # MATLAB mrdivide gives a negative delay with a wrong warning (spec/ch13.md §4 item 17)
+    # MATLAB mrdivide gives a negative delay with a wrong warning (docs/errata.md E13.17)
     G = fotf("1/(s+1)") / fotf("exp(-0.5s)/(s+2)")
     np.testing.assert_allclose(
         G(S_POINTS), (S_POINTS + 2) / (S_POINTS + 1) * np.exp(0.5 * S_POINTS)
@@ -87,7 +87,7 @@ def test_division_by_delayed_model_is_exact() -> None:
 
 
 def test_real_power_of_monomial_keeps_coefficient() -> None:
-    # MATLAB mpower turns (2s)^0.5 into s^0.5 (spec/ch13.md §4 item 16)
+    # MATLAB mpower turns (2s)^0.5 into s^0.5 (docs/errata.md E13.16)
     G = (2 * FOTF.s) ** 0.5
     assert FOTF([math.sqrt(2)], [0.5]) == G
     with pytest.raises(ValueError, match="non-integer power"):
@@ -214,7 +214,7 @@ def test_poles_book_ch2_ex1_no_structural_roots() -> None:
 
 
 def test_poles_book_ch2_ex2_corrected() -> None:
-    # Book §2.3.2.3 Example 2 with the errata (spec/ch01-03.md §4 item 1):
+    # Book §2.3.2.3 Example 2 with the errata (docs/errata.md E1.1):
     # closed-loop poles (1 +- j1.1180)^2 = -0.25 +- j2.2361, open loop (1 +- j0.5)^2
     G = FOTF([1.0], [0.0], [1, -2, 1.25], [1, 0.5, 0])
     np.testing.assert_allclose(G.poles(), [0.75 - 1j, 0.75 + 1j], atol=1e-13)
@@ -282,7 +282,7 @@ def test_poles_ignore_overall_delay() -> None:
 
 # ------------------------------------------------------ commensurate order
 def test_commensurate_order_rounds_not_truncates() -> None:
-    # MATLAB isstable: fix(0.29/0.01) = 28 (spec/ch13.md §4 item 21)
+    # MATLAB isstable: fix(0.29/0.01) = 28 (docs/errata.md E13.21)
     G = FOTF([1.0], [0.0], [1, 1, 1, 1], [1.13, 0.57, 0.29, 0])
     cf = G.commensurate_order()
     assert cf.success and cf.q == pytest.approx(0.01, rel=1e-15)

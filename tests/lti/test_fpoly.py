@@ -27,7 +27,7 @@ def test_fpoly_canonical_sort_merge_drop() -> None:
 
 
 def test_fpoly_merges_float_orders_with_tolerance() -> None:
-    # MATLAB polyuniq compares with ==, so 0.1+0.2 and 0.3 stay apart (spec/ch13.md §4 item 18)
+    # MATLAB polyuniq compares with ==, so 0.1+0.2 and 0.3 stay apart (docs/errata.md E13.18)
     p = FPoly([1.0, 2.0], [0.1 + 0.2, 0.3])
     assert p.nterms == 1
     assert p.coeffs[0] == 3.0
@@ -61,7 +61,7 @@ def test_fpoly_call_matches_closed_form() -> None:
 
 def test_fpoly_call_principal_branch_on_negative_axis() -> None:
     p = FPoly([1.0], [0.5])
-    # arg s = pi for s = -1 whatever the sign of the zero imaginary part (DESIGN §2)
+    # arg s = pi for s = -1 whatever the sign of the zero imaginary part (docs/conventions.md)
     assert p(complex(-1.0, -0.0)) == pytest.approx(1j, abs=1e-15)
     assert p(-4.0) == pytest.approx(2j, abs=1e-15)
 

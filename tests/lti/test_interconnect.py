@@ -42,7 +42,7 @@ def test_feedback_loop_delay_is_exact_quasi_polynomial() -> None:
 
 
 def test_feedback_uses_denominator_orders_of_h() -> None:
-    # MATLAB's feedback adds H.nb instead of H.na (spec/ch13.md §4 item 14)
+    # MATLAB's feedback adds H.nb instead of H.na (docs/errata.md E13.14)
     G = fotf("1/(s^0.5+1)")
     H = fotf("(s^0.3+2)/(s^1.2+3)")
     F = feedback(G, H)

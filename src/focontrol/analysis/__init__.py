@@ -1,4 +1,4 @@
-"""focontrol.analysis (see DESIGN.md §1)."""
+"""focontrol.analysis: stability, frequency and time responses of FO models."""
 
 from __future__ import annotations
 

@@ -9,7 +9,7 @@ Book eqs. (3.108)-(3.110),
 i.e. x(k+1) = (A T^alpha + alpha I) x(k) - sum_{i>=2} c_i x(k+1-i) + B
 T^alpha u(k), with y(k) = C x(k) + D u(k) (eq. (3.107)).
 
-Initial state (spec/ch01-03.md §0 caveat 1, §4 item 28): the book's recursion
+Initial state (docs/errata.md E1.28): the book's recursion
 gives x(0) Riemann-Liouville/GL semantics, and its free response does not
 converge to the Caputo response E_alpha(A t^alpha) x(0) of §3.2 as T -> 0
 (0.01354 instead of 0.42758 for a = -1, alpha = 0.5, t = 1, T = 1e-2). The
@@ -58,12 +58,12 @@ class DiscreteStability:
     criterion1_radius : float
         Spectral radius of the truncated expanded matrix A~_L (Criterion 1,
         eq. (3.133)); ill-conditioned: tends to 1 as L grows for stable
-        systems with 0 < alpha < 1 (spec/ch01-03.md §0 caveat 2).
+        systems with 0 < alpha < 1 (docs/errata.md E1.25).
     L : int
         Truncation length used for Criterion 1.
     norm_G : float
         Spectral norm ||A T^alpha + alpha I||_2 (an induced norm, as
-        Criteria 2-3 need; spec/ch01-03.md §4 item 25).
+        Criteria 2-3 need; docs/errata.md E1.25).
     radius : float
         Limit stability radius of Criteria 2-3 (Remark 3.13): alpha for
         0 < alpha < 1, 2 - alpha for 1 <= alpha <= 2.
@@ -123,8 +123,8 @@ class DiscreteFOSS:
 
     References
     ----------
-    Book §3.5-3.9, eqs. (3.107)-(3.161); spec/ch01-03.md §1.30-1.34, §0
-    caveats 1-2 and §4 items 18, 25, 26, 28.
+    Book §3.5-3.9, eqs. (3.107)-(3.161); docs/errata.md E1.18,
+    E1.25, E1.26, E1.28.
 
     Examples
     --------
@@ -344,7 +344,7 @@ class DiscreteFOSS:
         References
         ----------
         Book §3.5.2, eqs. (3.107)-(3.110), §3.6 eq. (3.130);
-        spec/ch01-03.md §0 caveat 1 and §4 item 28.
+        docs/errata.md E1.28.
         """
         sem = check_option("semantics", semantics, _SEMANTICS)
         u = as_float_array("inputs", inputs, ndim=None)
@@ -401,7 +401,7 @@ class DiscreteFOSS:
         Phi(k) is a polynomial in A (it commutes with A). No semigroup
         property (Remark 3.10). O(n^3 K log^2 K) via Toeplitz solves.
         Errata: (3.125), (3.127)-(3.129) print B T^alpha Phi(.), read
-        Phi(.) B T^alpha (spec/ch01-03.md §4 item 18).
+        Phi(.) B T^alpha (docs/errata.md E1.18).
 
         References
         ----------
@@ -436,12 +436,12 @@ class DiscreteFOSS:
         Notes
         -----
         Psi(k) -> E_alpha(A (kT)^alpha) as T -> 0 with kT fixed, O(T);
-        Phi(k) does not (spec/ch01-03.md §0 caveat 1). Cost as
+        Phi(k) does not (docs/errata.md E1.28). Cost as
         :meth:`transition_matrices`.
 
         References
         ----------
-        Book §3.2 eq. (3.47), §3.6 eq. (3.130); spec/ch01-03.md §4 item 28.
+        Book §3.2 eq. (3.47), §3.6 eq. (3.130); docs/errata.md E1.28.
         """
         phi = self.transition_matrices(K)
         ta = self._T**self._alpha
@@ -497,8 +497,8 @@ class DiscreteFOSS:
 
         References
         ----------
-        Book §3.7, eqs. (3.131)-(3.143), Remark 3.13; spec/ch01-03.md §0
-        caveat 2 and §4 item 25.
+        Book §3.7, eqs. (3.131)-(3.143), Remark 3.13; docs/errata.md
+        E1.25.
         """
         ll = check_int("L", L, ge=2)
         al = self._alpha
@@ -551,7 +551,7 @@ class DiscreteFOSS:
 
         References
         ----------
-        Book §3.7; spec/ch01-03.md §0 caveat 2.
+        Book §3.7; docs/errata.md E1.25.
         """
         return self.stability(L=2).stable
 
@@ -644,8 +644,8 @@ class DiscreteFOSS:
         -----
         The book states "iff full rank" (eqs. (3.150)-(3.152)); full rank is
         sufficient, and the range inclusion tested here is the exact
-        condition (differs when Phi(N) is singular, spec/ch01-03.md §4 item
-        26). O(n^3 N log^2 N).
+        condition (differs when Phi(N) is singular, docs/errata.md
+        E1.26). O(n^3 N log^2 N).
 
         References
         ----------

@@ -13,7 +13,7 @@ Repeated lambda-roots use the three-parameter function E^k (eqs. (13.25),
 polynomial part of an improper G(lambda) gives s^{j q - m}, i.e.
 t^{m - j q - 1} / Gamma(m - j q).
 
-Errata applied (spec/ch13.md §4): item 33 -- the book's p_i in (13.30) are
+Errata applied (docs/errata.md): E13.33 -- the book's p_i in (13.30) are
 negated roots; here ``poles`` are the lambda-roots themselves (MATLAB
 ``residue`` convention), so terms read r / (lambda - p)^k and the argument of
 E is +p t^q; item 9 -- Example 8's expansion is
@@ -21,7 +21,7 @@ G = -1/(lambda + 2) + 1/(lambda + 1) - 1/(lambda + 1)^2 + 1/(lambda + 1)^3
 (the book prints +1/(lambda + 2)), and its impulse-response powers are
 t^{-0.4} and t^{-0.1}; items 10-11 -- the series (13.38) and (13.41) are not
 used (the partial-fraction route needs no multinomial series); the direct
-term of a biproper model (spec/ch01-03.md §1.18 caveat) and the polynomial
+term of a biproper model (Book §2.3.3.1) and the polynomial
 part of an improper one are kept.
 """
 
@@ -63,8 +63,8 @@ class MLPartialFractions:
     residues : numpy.ndarray of complex
         Coefficients r_i.
     poles : numpy.ndarray of complex
-        Lambda-roots p_i of the denominator (not negated, spec/ch13.md §4
-        item 33); a root of multiplicity m appears m times with powers 1..m.
+        Lambda-roots p_i of the denominator (not negated, docs/errata.md
+        E13.33); a root of multiplicity m appears m times with powers 1..m.
     powers : numpy.ndarray of int
         Exponents k_i >= 1.
     direct : numpy.ndarray of float
@@ -203,8 +203,8 @@ def ml_partial_fractions(sys: FOTF) -> MLPartialFractions:
 
     References
     ----------
-    Book §13.1.4, eqs. (13.28)-(13.30), (13.34); errata spec/ch13.md §4
-    items 9, 32, 33.
+    Book §13.1.4, eqs. (13.28)-(13.30), (13.34); docs/errata.md
+    E13.9, E13.32, E13.33.
 
     Examples
     --------
@@ -324,8 +324,8 @@ def ml_response(
     References
     ----------
     Book §13.1.4, eqs. (13.21)-(13.26), (13.31)-(13.36); Book §2.3.3.1, eqs.
-    (2.70)-(2.73); errata spec/ch13.md §4 items 9, 32, 33 and
-    spec/ch01-03.md §4 item 10.
+    (2.70)-(2.73); docs/errata.md E13.9, E13.32, E13.33 and
+    docs/errata.md E1.10.
 
     Examples
     --------

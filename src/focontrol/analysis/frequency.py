@@ -6,7 +6,7 @@ omega**a exp(j a pi/2), delays as exp(-j omega tau)) and returns a
 ``control.FrequencyResponseData``, so that ``mag, phase, omega =
 frequency_response(G, w)`` unpacks as in python-control. Every evaluation
 goes through :meth:`FOTF.__call__` / :meth:`FOSS.__call__` (and so through
-:meth:`FPoly.__call__`): the one evaluation engine of DESIGN §1.
+:meth:`FPoly.__call__`): one evaluation engine for every model.
 
 This module also holds the private frequency-grid and bracketed
 root-finding helpers shared by :mod:`~focontrol.analysis.margins`,
@@ -414,7 +414,7 @@ def frequency_response(
     References
     ----------
     Book §2.3.3.2 (direct evaluation on s = j omega); Book §13.2.5,
-    ``bode``/``freqresp``; errata spec/ch13.md §4 item 23.
+    ``bode``/``freqresp``; docs/errata.md E13.23.
 
     Examples
     --------

@@ -5,7 +5,7 @@ Caputo initial state x0 is x(t) = E_alpha(A t^alpha) x0 (Book eqs.
 (3.42)-(3.47)); the book computes the matrix function by inverse Laplace
 transforms, by the Jordan (eigen-) decomposition (3.51)-(3.52) or by
 Cayley-Hamilton (3.53)-(3.57), all three assuming distinct eigenvalues
-(spec/ch01-03.md §1.26). Here:
+(Book §3.2). Here:
 
 * ``||A|| t^alpha <= 1``: the matrix power series sum (A t^alpha)^k /
   Gamma(alpha k + beta) (no cancellation there);
@@ -108,7 +108,7 @@ def mittag_leffler_matrix(
 
     References
     ----------
-    Book §3.2, eqs. (3.42)-(3.47), (3.51)-(3.57); spec/ch01-03.md §1.25-1.26
+    Book §3.2, eqs. (3.42)-(3.47), (3.51)-(3.57)
     (all three book methods need distinct eigenvalues). P. I. Davies, N. J.
     Higham, "A Schur-Parlett algorithm for computing matrix functions", SIAM
     J. Matrix Anal. Appl. 25 (2003) 464-485; R. Garrappa, M. Popolizio,

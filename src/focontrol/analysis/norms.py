@@ -2,7 +2,7 @@
 
 ``h2norm`` returns the norm ||G||_2 = sqrt((1/pi) int_0^inf |G(j w)|^2 dw)
 (the book's eq. (13.48) and its example value 7.3808 are the *square* of
-the norm, spec/ch13.md §4 item 24). The integral is split at the resonance
+the norm, docs/errata.md E13.24). The integral is split at the resonance
 peaks and mapped to finite intervals with variable changes that make both
 ends regular: w = w_lo u^2 near 0, w = e^x in the middle, and
 w = w_hi t^(-1/(2r-1)) for the tail |G|^2 ~ C w^(-2r), whose integrand then
@@ -207,7 +207,7 @@ def hinfnorm(sys: Any) -> tuple[float, float]:
 
     References
     ----------
-    Book §13.2.5.1, eq. (13.49); errata spec/ch13.md §1.9 and §4 item 24
+    Book §13.2.5.1, eq. (13.49); docs/errata.md E13.24
     (the book's search is local, from omega = 0).
 
     Examples
@@ -281,8 +281,8 @@ def h2norm(sys: Any, *, rtol: float = 1e-10) -> float:
 
     References
     ----------
-    Book §13.2.5.1, eq. (13.48) and Example 17; errata spec/ch13.md §4
-    item 24 (7.3808 is ||G||_2**2; ||G||_2 = 2.71676).
+    Book §13.2.5.1, eq. (13.48) and Example 17; docs/errata.md
+    E13.24 (7.3808 is ||G||_2**2; ||G||_2 = 2.71676).
 
     Examples
     --------

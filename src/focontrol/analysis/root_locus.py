@@ -164,8 +164,8 @@ def root_locus(sys: Any, gains: ArrayLike | None = None) -> RootLocusData:
     References
     ----------
     Book §2.3.2.3 (root locus in the lambda-plane, L1419) and §2.3.2.1
-    (principal sheet, eqs. (2.57)-(2.60) with errata spec/ch01-03.md §4
-    items 3, 5).
+    (principal sheet, eqs. (2.57)-(2.60) with docs/errata.md E1.3,
+    E1.5).
 
     Examples
     --------

@@ -592,8 +592,8 @@ def stability(
     ----------
     Book §2.3.2.2, eqs. (2.61)-(2.63) (Matignon); Book §2.3.2.3, eqs.
     (2.64)-(2.69) (argument principle on the principal sheet); Book §3.1.1,
-    eq. (3.10); Book §13.2.3 (``isstable``) with errata spec/ch13.md §4
-    items 21-22 and spec/ch01-03.md §4 items 1, 24; Delves and Lyness,
+    eq. (3.10); Book §13.2.3 (``isstable``) with docs/errata.md
+    E13.21-22 and docs/errata.md E1.1, E1.24; Delves and Lyness,
     Math. Comp. 21 (1967) 543-560.
 
     Examples

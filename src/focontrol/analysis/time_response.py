@@ -33,11 +33,11 @@ Methods:
 Default grids (:mod:`focontrol.analysis._time_grid`) follow the model's
 modes. gl grids are uniform, t_k = k h from 0 (the exact method takes any
 increasing times); the first input sample counts (a step
-is u_0 = 1, DESIGN §2) -- FOMCON and FOTF drop it (spec/ch13.md §1.4).
+is u_0 = 1, docs/conventions.md) -- FOMCON and FOTF drop it.
 An input-output delay that is a multiple of h is an exact shift; otherwise
 the shift interpolates linearly and warns (:class:`DelayInterpolationWarning`;
-MATLAB's ``step``/``lsim`` shift is off by one sample, spec/ch13.md §4 item
-25).
+MATLAB's ``step``/``lsim`` shift is off by one sample, docs/errata.md
+E13.25).
 """
 
 from __future__ import annotations
@@ -710,7 +710,7 @@ def step_response(
     ----------
     Book §2.2.2, eqs. (2.33)-(2.38); §2.3.3.1, eqs. (2.70)-(2.73);
     §13.1.3, eq. (13.20) (``fode_sol``) and §13.2.4 (``step``); errata
-    spec/ch13.md §4 items 7, 25 and spec/ch01-03.md §4 item 20.
+    docs/errata.md E13.7, E13.25 and docs/errata.md E1.20.
 
     Examples
     --------
@@ -783,9 +783,9 @@ def impulse_response(
 
     References
     ----------
-    Book §2.2.1, eq. (2.27) with spec/ch01-03.md §4 item 21 (the impulse
+    Book §2.2.1, eq. (2.27) with docs/errata.md E1.21 (the impulse
     response is t^(alpha-1) E_{alpha,alpha}(-t^alpha)); Book §13.1.4, eqs.
-    (13.22), (13.25), (13.31), (13.35); spec/ch13.md §4 item 9.
+    (13.22), (13.25), (13.31), (13.35); docs/errata.md E13.9.
 
     Examples
     --------
@@ -815,7 +815,7 @@ def forced_response(
     timepts : array_like, shape (N,)
         Uniform grid t_k = k h from 0.
     inputs : array_like, shape (N,) or (m, N)
-        Input samples u(t_k); u_0 counts (DESIGN §2).
+        Input samples u(t_k); u_0 counts (docs/conventions.md).
     initial_state : array_like or float or None, default 0
         Caputo initial state of a FOSS, shape (n,); 0 means zero; None
         means the FOSS's own ``x0``. For an FOTF only 0/None is allowed.
@@ -864,7 +864,7 @@ def forced_response(
     ----------
     Book §13.1.3, eqs. (13.15)-(13.20) (``fode_sol``, with the first input
     sample kept) and §13.2.4 (``lsim``); Book §3.2, eq. (3.39);
-    spec/ch13.md §4 items 7, 25.
+    docs/errata.md E13.7, E13.25.
 
     Examples
     --------
@@ -955,13 +955,13 @@ def initial_response(
     method computes C X as the step response of the FOTF s^alpha C
     (s^alpha I - A)^{-1} x0, i.e. the GL/Lubich solution of the Caputo
     problem, O(h^p), O(N log N). The two methods agree to 2e-4 at t = 10 for
-    Book Ch. 3 Example 2 with h = 5e-4, p = 1 (spec/ch01-03.md §0), and to
+    Book Ch. 3 Example 2 with h = 5e-4, p = 1 (recomputed), and to
     O(h^p) in general (tested).
 
     References
     ----------
     Book §3.2, eqs. (3.39)-(3.47), (3.51)-(3.52); Book Ch. 3 Example 2;
-    spec/ch01-03.md §1.25-1.26 and §0 caveat 1.
+    docs/errata.md E1.28.
 
     Examples
     --------

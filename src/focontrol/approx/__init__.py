@@ -1,4 +1,4 @@
-"""focontrol.approx (see DESIGN.md §1)."""
+"""focontrol.approx: integer-order approximation and discretization of FO operators."""
 
 from __future__ import annotations
 

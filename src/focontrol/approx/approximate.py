@@ -108,7 +108,7 @@ def approximate(
     References
     ----------
     Book §12.1.3 Example 3, §12.4 Examples 8 and 9 (the book's scripts build
-    these models term by term); spec/ch12.md §1.2-§1.3 and §1.9. FOMCON
+    these models term by term). FOMCON
     ``oustapp``.
 
     Examples

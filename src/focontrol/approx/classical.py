@@ -72,7 +72,7 @@ def carlson(alpha: float, w0: float = 1.0, N: int = 2) -> control.TransferFuncti
     The iteration ``H_{k+1} = H_k ((q-1) H_k**q + (q+1) G) / ((q+1) H_k**q +
     (q-1) G)`` converges (third order) to ``G**(1/q)`` near s = w0. For
     alpha = -1/2, N = 2 it gives the book's H3 exactly, which equals the
-    centred CFE :func:`focontrol.cfe` with N = 4 (spec/ch12.md §1.1).
+    centred CFE :func:`focontrol.cfe` with N = 4 (Book §12.1.1).
 
     Measured bands (w0 = 1; they scale with w0) where the error against
     (j omega)**alpha is at most 0.5 dB and 5 deg: q = 2, N = 2 (degree 4)
@@ -83,7 +83,7 @@ def carlson(alpha: float, w0: float = 1.0, N: int = 2) -> control.TransferFuncti
 
     References
     ----------
-    Book §12.1.1, Example 1 (H3); spec/ch12.md §1.1. G.E. Carlson,
+    Book §12.1.1, Example 1 (H3). G.E. Carlson,
     C.A. Halijak, "Approximation of fractional capacitors (1/s)^(1/n) by a
     regular Newton process", IEEE Trans. Circuit Theory 11 (1964).
 
@@ -171,7 +171,7 @@ def matsuda(
     References
     ----------
     Book §12.1.1, Example 1 (H4: nine points on [0.1, 10], reproduced to
-    4e-4 relative); spec/ch12.md §1.1. K. Matsuda, H. Fujii, "H-infinity
+    4e-4 relative). K. Matsuda, H. Fujii, "H-infinity
     optimized wave-absorbing control: analytical and experimental results",
     J. Guidance Control Dyn. 16 (1993).
 

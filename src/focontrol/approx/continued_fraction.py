@@ -3,7 +3,7 @@
 The book names the high- and low-frequency continued-fraction expansions
 without formulas (it points to ref. [160] and the N-Integer toolbox). The
 formulas used here are those that reproduce the book's Example 1
-(spec/ch12.md §1.1): the 2N-th convergent of Gauss's continued fraction of
+(Book §12.1.1): the 2N-th convergent of Gauss's continued fraction of
 (1 + y)**beta, which is the diagonal Padé approximant [N/N] of the binomial
 series at y = 0, with three substitutions:
 
@@ -17,7 +17,7 @@ series at y = 0, with three substitutions:
 * ``kind="center"``: s**alpha = w0**alpha (1 + y)**alpha exactly with
   ``y = s/w0 - 1``; the expansion point is s = w0, the band is symmetric about
   w0 on a log axis and the widest of the three (equal to Carlson's method
-  for alpha = -1/2, spec/ch12.md §1.1).
+  for alpha = -1/2, Book §12.1.1).
 """
 
 from __future__ import annotations
@@ -100,8 +100,8 @@ def cfe(
     References
     ----------
     Book §12.1.1, eq. (12.1) and Example 1; formulas and identification of
-    the book's H1, H2 (and its misprinted 0.478, read 0.480): spec/ch12.md
-    §1.1 and §4 item 11. B.M. Vinagre, I. Podlubny, A. Hernández, V. Feliu,
+    the book's H1, H2 (and its misprinted 0.478, read 0.480): docs/errata.md
+    E12.11. B.M. Vinagre, I. Podlubny, A. Hernández, V. Feliu,
     "Some approximations of fractional order operators used in control
     theory and applications", Fract. Calc. Appl. Anal. 3 (2000) (the book's
     ref. [160]).

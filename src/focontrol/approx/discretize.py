@@ -235,8 +235,8 @@ def discretize(
     References
     ----------
     Book §12.2.1–§12.2.3, eq. (12.6), Table 12.1; the paper eqs. (23),
-    (24), (32)–(34); errata spec/ch12.md §4 items 1, 7, 8 and
-    spec/ch17-18_appendix_paper.md §4 P-14–P-16 (index j in eq. (34),
+    (24), (32)–(34); docs/errata.md E12.1, E12.7, E12.8 and
+    docs/errata.md P-14–P-16 (index j in eq. (34),
     0^0 := 0 at alpha = 1).
 
     Examples

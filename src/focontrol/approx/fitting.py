@@ -85,7 +85,7 @@ def fit_frequency(
     Notes
     -----
     Levy's method minimizes the equation error ``sum W_i |B(s_i) - H_i
-    A(s_i)|**2``, a linear least-squares problem (spec/ch12.md §1.8: this,
+    A(s_i)|**2``, a linear least-squares problem (docs/errata.md E12.13: this,
     not (12.7), is what the non-iterative ``invfreqs`` solves, and it
     reproduces the book's numbers). Sanathanan-Koerner iteration k reweights
     by ``1/|A_{k-1}(s_i)|**2``; at a fixed point it minimizes the output
@@ -99,7 +99,7 @@ def fit_frequency(
     References
     ----------
     Book §12.3.1-§12.3.3, criterion (12.7), ``invfreqs`` example and
-    Example 7; errata: spec/ch12.md §1.8 and §4 item 13 (equation error vs
+    Example 7; errata: docs/errata.md E12.13 (equation error vs
     output error). E.C. Levy, "Complex-curve fitting", IRE Trans. Automat.
     Control 4 (1959); C.K. Sanathanan, J. Koerner, "Transfer function
     synthesis as a ratio of two complex polynomials", IEEE Trans. Automat.

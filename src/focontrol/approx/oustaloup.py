@@ -2,7 +2,7 @@
 
 The generalized Oustaloup filter (Book eqs. (12.2)-(12.3)) and the modified
 ("refined") filter of Xue, Zhao and Chen (Book eqs. (12.4)-(12.5) with the
-product range corrected to k = 1..N, spec/ch12.md §4 item 1). Both return
+product range corrected to k = 1..N, docs/errata.md E12.1). Both return
 continuous ``control.TransferFunction`` objects. Band checks, order
 splitting and transfer-function construction come from the private
 ``focontrol.approx._tf``, shared with the other continuous approximations;
@@ -83,8 +83,7 @@ def oustaloup(
 
     References
     ----------
-    Book §12.1.2, eqs. (12.2)-(12.3) and the listing ``ousta_fod``;
-    spec/ch12.md §1.2.
+    Book §12.1.2, eqs. (12.2)-(12.3) and the listing ``ousta_fod``.
 
     Examples
     --------
@@ -153,14 +152,14 @@ def oustaloup_refined(
     3.3 deg over ``[10 wb, wh/10]``; with at least one pair per decade,
     <= 1.25 dB and 5.6 deg over ``[wb, wh]`` and 1.6 deg inside. For
     alpha = 0.5, N = 4 on [1e-3, 1e3]: 1.48 dB / 8.0 deg against
-    Oustaloup's 1.01 dB / 25.8 deg (spec/ch12.md §1.3). Its advantage is the
+    Oustaloup's 1.01 dB / 25.8 deg (recomputed). Its advantage is the
     phase near the band edges; the magnitude error does not shrink with N
     (about 1 dB, from the second-order factor). Cost O(N).
 
     References
     ----------
     Book §12.1.3, eqs. (12.4)-(12.5) and the listing ``new_fod``; errata:
-    spec/ch12.md §4 item 1 (product over k = 1..N) and §1.3.
+    docs/errata.md E12.1 (product over k = 1..N); Book §12.1.3.
 
     Examples
     --------

@@ -6,7 +6,7 @@ as the book does with its Oustaloup approximations) by minimizing an H2
 criterion evaluated by quadrature of the *exact* frequency response
 (``FOTF.__call__``), with the delay kept exact on the imaginary axis. The
 book's ``opt_app`` minimizes the same kind of criterion with Nelder-Mead and
-stops early (its Example 8 models are not optima, spec/ch12.md §0); here the
+stops early (its Example 8 models are not optima, docs/errata.md E12.5); here the
 numerator is eliminated by linear least squares (variable projection), the
 denominator is parametrized to be stable, and the remaining few parameters
 are refined with ``scipy.optimize.least_squares`` to convergence from
@@ -110,7 +110,7 @@ def reduce_h2(
         strictly proper with relative order > 1/2 and a finite DC gain).
         "step": ``||(G - R e^{-tau s})/s||_2`` with the DC gain matched,
         ``R(0) = G(0)`` (the step-response error; this is what the book's
-        ``opt_app`` minimizes, spec/ch12.md §1.9).
+        ``opt_app`` minimizes, docs/errata.md E12.4).
     omega_range : (float, float), default (1e-8, 1e8)
         Quadrature range in rad/s; the integrand beyond it is added by
         power-law extrapolation.
@@ -164,7 +164,7 @@ def reduce_h2(
     References
     ----------
     Book §12.4, eqs. (12.8)-(12.12), listings ``opt_app``/``opt_fun``/
-    ``geth2`` and Examples 8-9; errata: spec/ch12.md §1.9 and §4 items 2-6
+    ``geth2`` and Examples 8-9; errata: docs/errata.md E12.2-6
     (criterion is the step-response error with the DC gain fixed; optimizer
     is Nelder-Mead; early stops), item 9 (Example 9 delay 0.634).
 

@@ -53,7 +53,7 @@ def fderiv(
     ----------
     y : array_like, shape (N,) or (..., N)
         Samples y_k = y(k h), k = 0..N-1, along the last axis; real or complex,
-        finite. The sample at t_0 = 0 counts (DESIGN §2).
+        finite. The sample at t_0 = 0 counts (docs/conventions.md).
     h : float
         Step, h > 0.
     alpha : float
@@ -157,9 +157,9 @@ def fderiv(
     References
     ----------
     Book §2.1.3–§2.1.5, eqs. (2.9)–(2.15) (RL, Caputo, GL; (2.15) with the
-    denominator Gamma(k+1-alpha), spec/ch01-03.md §4 item 2); §2.2.2, eqs.
+    denominator Gamma(k+1-alpha), docs/errata.md E1.2); §2.2.2, eqs.
     (2.33)–(2.36), (2.39)–(2.42); §13.1.2, eqs. (13.11)–(13.13) (Caputo
-    (13.13) corrected per spec/ch13.md §4 item 1; unlike ``glfdiff`` the value
+    (13.13) corrected per docs/errata.md E13.1; unlike ``glfdiff`` the value
     at t_0 is not forced to 0). C. Lubich, "Discretized fractional calculus",
     SIAM J. Math. Anal. 17 (1986) 704–719 (order-p formulas and starting
     weights). L1 scheme: K. Oldham and J. Spanier, The Fractional Calculus

@@ -2,7 +2,7 @@
 
 Set-point-I PID^k speed control of the three-inertia torsional plant
 (:func:`~focontrol.cases.torsional_three_inertia`), paper Fig. 13 as read
-in spec/ch17-18_appendix_paper.md §1.A.8:
+from the paper's §5.3 (the block diagram itself is not in the text):
 
     u = K_i/s (omega_r - omega) - K_p omega - K_d D^k omega,
     T_m = sat(u, +-3.84 N m),
@@ -11,7 +11,7 @@ with the integral on the error (trapezoidal rule), P and D^k on the measured
 motor speed, and D^k realized by the paper's sampling-time-scaling FIR
 (eqs. (33)-(34), corrected; :func:`focontrol.discretize` with
 ``method="sts"``) of memory L/T samples. K_p and K_d come from the CDM
-design (31) with the lumped motor-side inertia (spec §4 P-9), K_i is the
+design (31) with the lumped motor-side inertia (docs/errata.md P-9), K_i is the
 paper's reduced 18.032 (§5.5).
 
 Two engines run the same loop:
@@ -28,7 +28,7 @@ Two engines run the same loop:
 Integer orders: k = 1 is the integer PID with the backward difference
 (1 - z^-1)/T (``integer_realization="backward"``, the usual
 implementation) or the k -> 1 limit of eq. (33), the central difference
-(1 - z^-2)/(2T) (``"sts"``; spec §4 P-16); k = 0 is D^0 = identity
+(1 - z^-2)/(2T) (``"sts"``; docs/errata.md P-16); k = 0 is D^0 = identity
 (P-only with gain K_p + K_d) or the k -> 0 limit (1 + z^-1)/2.
 """
 
@@ -176,7 +176,7 @@ def d_filter(
 
     References
     ----------
-    The paper eqs. (33)-(34) with spec/ch17-18_appendix_paper.md §4 P-14-P-16.
+    The paper eqs. (33)-(34) with docs/errata.md P-14-P-16.
     """
     from ..approx.discrete_filter import DiscreteFilter
     from ..approx.discretize import discretize
@@ -226,8 +226,7 @@ def sts_matrix(alpha: float, n: int, dt: float) -> FloatArray:
 
     References
     ----------
-    The paper eqs. (21)-(24), §3.2; spec/ch17-18_appendix_paper.md §1.A.4,
-    §4 P-16.
+    The paper eqs. (21)-(24), §3.2; docs/errata.md P-16.
     """
     a = check_real("alpha", alpha, gt=0.0, le=1.0)
     size = check_int("n", n, ge=1)
@@ -292,7 +291,7 @@ def minor_loop(
 
     References
     ----------
-    The paper §5.3, Fig. 15; spec/ch17-18_appendix_paper.md §1.A.8, §2.1.6.
+    The paper §5.3, Fig. 15.
     """
     kk = check_real("k", k, ge=0.0, le=1.0)
     p = plant if plant is not None else torsional_three_inertia()
@@ -335,13 +334,12 @@ def closed_loop_model(
     -----
     Pass the result to ``focontrol.analysis.stability``: for k = 1 the
     leading coefficient (J_m + K_d) J_g J_l is negative (K_d < -J_m), so the
-    loop has a real right-half-plane pole (spec §2.1.6: s = +1127 rad/s at
+    loop has a real right-half-plane pole (docs/errata.md P-18: s = +1127 rad/s at
     K_i = 18.032); k in {0.2, 0.4, 0.6, 0.8} are stable. O(1).
 
     References
     ----------
-    The paper §5.3, Fig. 13, eq. (30); spec/ch17-18_appendix_paper.md
-    §1.A.8, §2.1.6, §4 P-18.
+    The paper §5.3, Fig. 13, eq. (30); docs/errata.md P-18.
     """
     kk = check_real("k", k, ge=0.0, le=1.0)
     p = plant if plant is not None else torsional_three_inertia()
@@ -417,8 +415,8 @@ def sampled_spectral_radius(
 
     References
     ----------
-    spec/ch17-18_appendix_paper.md §2.1.7 (the z = -1 instability of the
-    undamped plant at T = 1 ms for every k).
+    The paper §5.4-§5.5 (the z = -1 instability of the undamped plant at
+    T = 1 ms for every k is recomputed here, not stated in the paper).
     """
     p = plant if plant is not None else torsional_three_inertia()
     T = check_real("dt", dt, gt=0.0)
@@ -559,7 +557,7 @@ def compute_metrics(
     References
     ----------
     The paper §5.5 (Figs. 16-19 show these qualities; the paper gives no
-    numbers, spec §2.1.5).
+    numbers).
     """
     tt = np.asarray(t, dtype=float)
     w = np.asarray(omega, dtype=float)
@@ -957,8 +955,8 @@ def run_experiment(
 
     References
     ----------
-    The paper §5.3-§5.5, eqs. (31)-(35), Figs. 13, 16-19;
-    spec/ch17-18_appendix_paper.md §1.A.8-§1.A.10, §2.1.3-§2.1.7.
+    The paper §5.3-§5.5, eqs. (31)-(35), Figs. 13, 16-19; docs/errata.md
+    P-9-P-18.
 
     Examples
     --------

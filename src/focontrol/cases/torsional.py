@@ -6,7 +6,7 @@ paper Figs. 10-11); the gear drives the load J_l through the shaft K_s.
 Input: motor torque T_m (limited to +-3.84 N m, paper §5.5) and the load
 (disturbance) torque T_l; output: motor speed omega_m.
 
-Corrections (spec/ch17-18_appendix_paper.md §4): the denominator term
+Corrections (docs/errata.md P-9-P-13): the denominator term
 K_g (J_m J_l + J_g + J_l) of eq. (30) is dimensionally wrong and reads
 K_g J_l (J_m + J_g) here (P-11); the CDM gains of eq. (31) use the
 motor-side inertia of the *two-inertia* design model, J_M = J_m + J_g
@@ -19,7 +19,7 @@ reflected to one side (P-12); delta = 0.5 deg is read as the half-width
 Beyond the paper (which neglects friction), the plant carries gear-mesh
 and shaft damping, viscous and Coulomb friction, encoder quantization and
 a computation delay as parameters; ``preset="paper"`` switches all of
-them off. Why the default has mesh damping: spec §2.1.7 shows that at
+them off. Why the default has mesh damping: a recomputation shows that at
 T = 1 ms the undamped, engaged plant closed with any PID^k is unstable at
 z = -1; see :mod:`focontrol.cases.paper_pidk` and the demo report.
 """
@@ -187,7 +187,7 @@ class TorsionalPlant:
 
         References
         ----------
-        The paper §5.2, Figs. 10-11; spec/ch17-18_appendix_paper.md §2.1.2.
+        The paper §5.2, Figs. 10-11.
         """
         p = self.params
         cg, cs, bm, bg, bl = (p.c_g, p.c_s, p.b_m, p.b_g, p.b_l) if damping else (0.0,) * 5
@@ -234,7 +234,7 @@ class TorsionalPlant:
 
         References
         ----------
-        The paper eq. (30) with spec/ch17-18_appendix_paper.md §4 P-11.
+        The paper eq. (30) with docs/errata.md P-11.
 
         Examples
         --------
@@ -263,7 +263,7 @@ class TorsionalPlant:
 
         References
         ----------
-        The paper §5.3 (P.276); spec/ch17-18_appendix_paper.md §1.A.9.
+        The paper §5.3 (P.276).
         """
         p = self.params
         jm = p.J_m + p.J_g
@@ -292,7 +292,7 @@ class TorsionalPlant:
 
         References
         ----------
-        The paper eq. (30) (corrected, P-11); spec §2.1.2.
+        The paper eq. (30) (corrected, docs/errata.md P-11).
         """
         return self._biquad_roots(self._eq30_coefficients()[1])
 
@@ -310,7 +310,7 @@ class TorsionalPlant:
 
         References
         ----------
-        The paper eq. (30); spec/ch17-18_appendix_paper.md §2.1.2.
+        The paper eq. (30); docs/errata.md P-11.
         """
         return self._biquad_roots(self._eq30_coefficients()[0])
 
@@ -334,13 +334,12 @@ class TorsionalPlant:
         Notes
         -----
         CDM with stability indices gamma = (2.5, 2, 2) on the I-PD loop of
-        the two-inertia model (spec §1.A.9); O(1). The printed K_p = 0.979
+        the two-inertia model (the paper §5.3); O(1). The printed K_p = 0.979
         (eq. (35)) is 0.37 % above the Table 1 value (P-10).
 
         References
         ----------
-        The paper eqs. (31), (35); spec/ch17-18_appendix_paper.md §1.A.9,
-        §2.1.4, §4 P-9, P-10.
+        The paper eqs. (31), (35); docs/errata.md P-9, P-10.
         """
         p = self.params
         jm = p.J_m + p.J_g if lumped else p.J_m
@@ -381,8 +380,7 @@ class TorsionalPlant:
 
         References
         ----------
-        The paper §5.2, Figs. 10-11 (dead-zone backlash);
-        spec/ch17-18_appendix_paper.md §2.1.2.
+        The paper §5.2, Figs. 10-11 (dead-zone backlash); docs/errata.md P-13.
         """
         p = self.params
         tw, wm, ts_, wg, wl = float(x[0]), float(x[1]), float(x[2]), float(x[3]), float(x[4])
@@ -528,8 +526,7 @@ def torsional_three_inertia(
 
     References
     ----------
-    The paper §5.1-§5.2, Table 1, eq. (30); spec/ch17-18_appendix_paper.md
-    §2.1.1-§2.1.2 and §4 P-9-P-13.
+    The paper §5.1-§5.2, Table 1, eq. (30); docs/errata.md P-9-P-13.
 
     Examples
     --------

@@ -1,4 +1,4 @@
-"""focontrol.cli: the ``focontrol`` command (``focontrol demo``; DESIGN §1)."""
+"""focontrol.cli: the ``focontrol`` command (``focontrol demo`` and the other sub-commands)."""
 
 from __future__ import annotations
 

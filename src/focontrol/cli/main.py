@@ -1,4 +1,4 @@
-"""The ``focontrol`` command (DESIGN §1, cli/).
+"""The ``focontrol`` command.
 
 One sub-command per job over the public API: ``analyze``, ``bode``,
 ``nyquist``, ``nichols``, ``step``, ``impulse``, ``approx``, ``discretize``,

@@ -1,4 +1,4 @@
-"""focontrol.codegen: C99 code for discrete FO filters and controllers (DESIGN.md §1).
+"""focontrol.codegen: C99 code for discrete FO filters and controllers.
 
 Book Ch. 12 and the paper §5.4: :func:`to_c` emits a header and a source
 with no dynamic allocation for a :class:`~focontrol.approx.DiscreteFilter`

@@ -119,7 +119,7 @@ def band_max_db(
 def ise_setpoint(L: FOTF, wref: float) -> float:
     """ISE of the unit set-point step error, (1/pi) int |S(jw)|^2/w^2 dw.
 
-    Parseval's theorem on the exact response (spec/ch04-07.md preamble);
+    Parseval's theorem on the exact response (Book §5.2, ISE);
     ``inf`` when the error does not decay fast enough (|S| ~ w^p near 0
     with p <= 1/2, e.g. a PI^lam with lam <= 1/2 on a type-0 plant, or no
     integral action). Gauss-Legendre panels of width 0.05 in ln w over

@@ -3,7 +3,7 @@
 The rules Chapter 5 compares F-MIGO against, for K e^{-Ls}/(Ts + 1):
 Ziegler-Nichols in the form tabulated by Åström and Hägglund (frequency
 response: PI K_p = 0.4 K_u, T_i = 0.8 T_u, which is what Table 5.3's ZN rows
-are, spec/ch04-07.md §0 item 6; PID 0.6 K_u, 0.5 T_u, 0.125 T_u; step
+are (recomputed from Table 5.2); PID 0.6 K_u, 0.5 T_u, 0.125 T_u; step
 response: PI 0.9/a, 3L; PID 1.2/a, 2L, L/2 with a = K L/T), and AMIGO
 (Åström and Hägglund 2004/2006). The ultimate gain and period are measured
 on the exact FOPDT response with :func:`focontrol.analysis.margin`. MIGO
@@ -102,14 +102,14 @@ def ziegler_nichols(
     The frequency-method constants are Åström and Hägglund's (PID
     Controllers, 1995, Table 4.2), which reproduce the ZN rows of Book
     Table 5.3 with K_u, T_u computed on the FOPDT models of Table 5.2
-    (spec/ch04-07.md §0 item 6); Ziegler and Nichols' original PI uses
+    (recomputed here); Ziegler and Nichols' original PI uses
     0.45 K_u and T_u/1.2. K_u and T_u come from the exact phase crossover.
     Closed form plus the re-measurement.
 
     References
     ----------
-    Book §5.4.2, Tables 5.2-5.3 (ref. [105]); errata spec/ch04-07.md §0
-    item 6 and M5.6; Ziegler and Nichols (1942); Åström and Hägglund (1995).
+    Book §5.4.2, Tables 5.2-5.3 (ref. [105]);
+    Ziegler and Nichols (1942); Åström and Hägglund (1995).
 
     Examples
     --------
@@ -178,13 +178,13 @@ def amigo(
     AMIGO approximates MIGO (Ms = 1.4) by formulas fitted on a test batch;
     on an FOPDT model the re-measured Ms is typically 1.3-1.5. The AMIGO
     rows of Book Table 5.3 match neither these formulas nor exact MIGO
-    (spec/ch04-07.md M5.6), so the book's numbers are not reproduced. The
+    (recomputed here), so the book's numbers are not reproduced. The
     PID rule is meant for tau = L/(L + T) > 0.3 or so. Closed form.
 
     References
     ----------
     Book §5.4.2, Table 5.3 (ref. [105]); Åström and Hägglund, Advanced PID
-    Control (2006), §7.6, eqs. (7.5) and (7.6); errata spec/ch04-07.md M5.6.
+    Control (2006), §7.6, eqs. (7.5) and (7.6).
 
     Examples
     --------

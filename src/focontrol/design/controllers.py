@@ -123,13 +123,13 @@ def fopi(Kp: float, Ki: float, lam: float = 1.0, *, eta: float = 0.0) -> FOTF:
     Notes
     -----
     The parallel form (5.2) of Chapter 5: K_i = K_p/T_i in terms of the
-    integral time of the tuning rule (5.27) (spec/ch04-07.md §4 item 16).
+    integral time of the tuning rule (5.27) (docs/errata.md E4.16).
     Exact; cost O(1).
 
     References
     ----------
     Book §5.2, eqs. (5.1)-(5.2); §16.7, eqs. (16.38), (16.41), (16.50);
-    errata spec/ch04-07.md §4 item 16.
+    docs/errata.md E4.16.
     """
     kp, ki = _gain("Kp", Kp), _gain("Ki", Ki)
     lm = _order("lam", lam)
@@ -303,13 +303,13 @@ def ideal_loop(wc: float, alpha: float) -> FOTF:
     -----
     The reference loop of §4.1 and of the flexible-arm design of §15.5,
     where R_e(s) = K_c s^alpha' with alpha' = 2 phi_m/pi and
-    K_c = wc^(2-alpha')/omega_0^2 (corrected (15.27), spec/ch14-16.md §4 E13)
+    K_c = wc^(2-alpha')/omega_0^2 (corrected (15.27), docs/errata.md E14.13)
     makes K_c omega_0^2/s^2 R_e = ideal_loop(wc, 2 - alpha'). Exact; O(1).
 
     References
     ----------
     Book §2.3.4 and §4.1 (M4.1); §15.5, eqs. (15.19)-(15.27); errata
-    spec/ch14-16.md §4 E13.
+    docs/errata.md E14.13.
 
     Examples
     --------
@@ -338,7 +338,7 @@ class StandardForm:
         (Ki/Kd)^(1/(lam+mu)); sqrt(Ki/Kd) for the PID.
     delta : float
         Damping-like coefficient Kp wf^lam/(2 Ki); Kp/(2 sqrt(Ki Kd)) for
-        the PID (4.15) as corrected (spec/ch04-07.md §4 item 4).
+        the PID (4.15) as corrected (docs/errata.md E4.4).
     lam, mu : float
         Orders.
     zeros : tuple of complex or None
@@ -384,13 +384,13 @@ def standard_form(
     -----
     (4.18) is garbled in the book; the reading used, by analogy with
     (4.15), is k [(s/wf)^(lam+mu) + 2 delta (s/wf)^lam + 1]/s^lam
-    (spec/ch04-07.md §4 item 6), so Ki = k, Kd = k/wf^(lam+mu),
+    (docs/errata.md E4.6), so Ki = k, Kd = k/wf^(lam+mu),
     Kp = 2 k delta/wf^lam. Exact; O(1).
 
     References
     ----------
     Book §4.3.1, eqs. (4.14)-(4.16); §4.3.2, eq. (4.18); errata
-    spec/ch04-07.md §4 items 4 and 6.
+    docs/errata.md E4.4 and E4.6.
 
     Examples
     --------
@@ -447,8 +447,8 @@ def from_standard_form(
 
     References
     ----------
-    Book §4.3.1, eq. (4.15); §4.3.2, eq. (4.18); errata spec/ch04-07.md §4
-    items 4 and 6.
+    Book §4.3.1, eq. (4.15); §4.3.2, eq. (4.18); docs/errata.md E4.4,
+    E4.6.
     """
     kk = check_real("k", k, gt=0.0)
     w = check_real("wf", wf, gt=0.0)

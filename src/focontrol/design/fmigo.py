@@ -82,7 +82,7 @@ def ms_circle(ms: float, mp: float | None = None) -> tuple[float, float]:
 
     References
     ----------
-    Book §5.2, eqs. (5.5)-(5.7); errata spec/ch04-07.md §4 items 8-9.
+    Book §5.2, eqs. (5.5)-(5.7); docs/errata.md E4.8-9.
 
     Examples
     --------
@@ -283,14 +283,14 @@ def tune_fmigo(
     [0, Kp_max] refined by Brent. Corner solutions are found as well as
     smooth ones. Accuracy ~1e-8 relative in Ki; cost O(240 N) complex
     operations per order, N ~ 1000-20000 frequencies (tens of ms).
-    For delay-dominant plants the optimum is very flat in Kp (spec/ch04-07.md
-    M5.4): compare Ki tightly, Kp loosely.
+    For delay-dominant plants the optimum is very flat in Kp (Book
+    Table 5.3, delay-dominant rows): compare Ki tightly, Kp loosely.
 
     References
     ----------
     Book §5.2, eqs. (5.3)-(5.23) and the algorithm of §5.2.2; §5.4.1,
-    Table 5.1 (alpha = 1 reproduces MIGO); errata spec/ch04-07.md §4 items
-    8-13 and 18 (Table 5.1's "K_i" column is T_i).
+    Table 5.1 (alpha = 1 reproduces MIGO); docs/errata.md E4.8-13
+    and E4.18 (Table 5.1's "K_i" column is T_i).
 
     Examples
     --------
@@ -433,7 +433,7 @@ def fmigo_rule(
     Notes
     -----
     tau = L/(L + T) (5.25). The order rule (5.26) is missing from the book
-    text (spec/ch04-07.md §4 item 15). We use the rule of FOMCON's
+    text (docs/errata.md E4.15). We use the rule of FOMCON's
     ``fmigotune`` (the toolbox implementation of Chen, Bhaskaran and Xue's
     rule): lam = 0.7 for tau < 0.1, 0.9 for 0.1 <= tau < 0.4, 1.0 for
     0.4 <= tau < 0.6, 1.1 for tau >= 0.6. It agrees with every point of
@@ -442,14 +442,14 @@ def fmigo_rule(
     balanced plants (§5.4.2.2), and a documented, published rule is
     preferable to a guess fitted to one point. Pass ``lam=0.9`` to
     reproduce that row. The gains use the book's 0.000307 (FOMCON prints
-    0.00307), which reproduces Table 5.3 (spec/ch04-07.md §0 item 1);
-    K_i = K_p/T_i (§4 item 16). The book recommends a +-15 % band around
+    0.00307), which reproduces Table 5.3;
+    K_i = K_p/T_i (docs/errata.md E4.16). The book recommends a +-15 % band around
     the rule. Closed form plus the re-measurement (O(ms)).
 
     References
     ----------
-    Book §5.3.4-5.3.5, eqs. (5.24)-(5.27), Table 5.3; errata
-    spec/ch04-07.md §0 items 1-2, §4 items 14-16; FOMCON ``fmigotune``.
+    Book §5.3.4-5.3.5, eqs. (5.24)-(5.27), Table 5.3;
+    docs/errata.md E4.14-16; FOMCON ``fmigotune``.
 
     Examples
     --------

@@ -125,7 +125,7 @@ def tune_fopd_motion(K: float, tau: float, wc: float, pm: float) -> TuningResult
     The book's graphical intersection of (6.11) and (6.14) is replaced by a
     2000-point scan of the flat-phase residual in mu over
     (2 theta/pi, 1] and Brent's method (to 1e-15); the "+" root of (6.14) is
-    the one found in both book cases (spec/ch04-07.md M6.5). The integer PD
+    the one found in both book cases (§6.3-§6.4). The integer PD
     (mu = 1) cannot meet both phase conditions in general (§6.2.1). Cost
     O(2000) scalar evaluations plus the re-measurement.
     For tau = 0.05, wc = 60, pm = 70: mu = 0.8593, Kd = 0.05340, Kp = 84.56
@@ -133,8 +133,8 @@ def tune_fopd_motion(K: float, tau: float, wc: float, pm: float) -> TuningResult
 
     References
     ----------
-    Book §6.2-6.4, eqs. (6.1)-(6.15), Fig. 6.1; errata spec/ch04-07.md §0
-    item 7 and §4 items 25-26.
+    Book §6.2-6.4, eqs. (6.1)-(6.15), Fig. 6.1; docs/errata.md E4.25,
+    E4.26.
 
     Examples
     --------

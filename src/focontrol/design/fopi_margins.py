@@ -11,7 +11,7 @@ PI (16.34), FO integrator (16.38)-(16.40) and FO PI (16.41)-(16.43) meet
 C(j w_c) = -X on the delay-free loop, optionally times the low-frequency
 factor (s + eta)/s (the "-M" variants), and the delay limit tau_hat of
 (16.47) -- the smallest plant delay above tau_0 that destabilizes the
-predictor loop -- is computed exactly (spec/ch14-16.md §1.23).
+predictor loop -- is computed exactly (Book §16.7).
 :func:`smith_predictor` builds the closed loop (16.30).
 """
 
@@ -141,13 +141,13 @@ def tune_fopi_margins(
     crossings are all seen), the best stable order is refined by Brent's
     method with the exact margins of :func:`focontrol.analysis.stability_margins`.
     Cost: one vectorized O(100 N) grid plus ~20 exact margin evaluations.
-    Canal case (spec/ch14-16.md §0): lam* = 0.373, Kp = 3.209, Ki = 1.994,
+    Canal case (Book §16.4-§16.5, recomputed): lam* = 0.373, Kp = 3.209, Ki = 1.994,
     GM = 3.108 at 0.536 rad/s; the PI (lam = 1): 3.663, 0.2026, GM 2.402.
 
     References
     ----------
     Book §16.4.1, eqs. (16.8)-(16.12), Fig. 16.9; §16.5.1, eqs.
-    (16.20)-(16.22); errata spec/ch14-16.md §1.17, §1.21, §4 E24.
+    (16.20)-(16.22); docs/errata.md E14.24.
 
     Examples
     --------
@@ -451,15 +451,15 @@ def tune_smith_predictor(
     tau_hat: with L = C G_0', the characteristic equation of (16.47) has a
     root j w when z(w) = -(1 + L)/L + e^{-j w tau_0} has |z| = 1; the
     crossing frequencies are bracketed on a 9001-point log grid and refined
-    by Brent's method, and tau = (-arg z + 2 pi k)/w (spec/ch14-16.md
-    §1.23). IMCP case (spec/ch14-16.md §2.5): SP-PI 2.2612 + 0.004849/s,
+    by Brent's method, and tau = (-arg z + 2 pi k)/w (Book
+    eq. (16.47)). IMCP case (Book §16.9, recomputed): SP-PI 2.2612 + 0.004849/s,
     tau_hat 1235.8 s; SP-FI lam 0.4513, Ki 0.1994; SP-FPI (lam 0.2)
     Kp -3.708, Ki 1.894.
 
     References
     ----------
-    Book §16.6.2-16.7, eqs. (16.29)-(16.47); §16.9; errata spec/ch14-16.md
-    §1.23-1.24 and §4 E28-E31.
+    Book §16.6.2-16.7, eqs. (16.29)-(16.47); §16.9; docs/errata.md
+    E14.28-E14.31.
     """
     g0 = as_plant(plant)
     if g0.has_loop_delay():

@@ -227,12 +227,12 @@ def tune_fopid_specs(
     O(n_terms N) with N ~ 500 frequencies -- typically 0.2-2 s.
     The book's controller (7.7) meets its specifications (|L(j 0.008)| =
     -0.018 dB, PM 60.08 deg, |S(j 0.001)| = -23.0 dB, |T(j 10)| = -40.1 dB;
-    spec/ch04-07.md §0 item 8).
+    recomputed on the exact response).
 
     References
     ----------
     Book §7.2, eqs. (7.1)-(7.5) and the fmincon formulation; §7.3,
-    eqs. (7.6)-(7.7); errata spec/ch04-07.md §4 items 33-36.
+    eqs. (7.6)-(7.7); docs/errata.md E4.33-36.
     """
     g = as_plant(plant)
     require_proper(g, "tune_fopid_specs")

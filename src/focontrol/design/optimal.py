@@ -292,12 +292,12 @@ def tune_optimal(
     in the step for fractional loops (GL), so costs carry an O(dt) bias that
     is the same for every candidate. Unstable or diverging candidates get a
     large penalty. The book's results (Example 21, Table 13.1) are not all
-    mutually consistent (spec/ch13.md §4 item 28).
+    mutually consistent (docs/errata.md E13.28).
 
     References
     ----------
     Book §13.4.1, eq. (13.51); §13.4.2, eq. (13.52) and Examples 21, 23;
-    §13.4.3, eq. (13.53) and Example 24; errata spec/ch13.md §4 items 28-31.
+    §13.4.3, eq. (13.53) and Example 24; docs/errata.md E13.28-31.
     """
     g = as_plant(plant)
     st = check_option("structure", structure, tuple(sorted(_STRUCTURES)))

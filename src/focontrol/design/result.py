@@ -4,7 +4,7 @@
 by the argument names of the constructor that rebuilds it
 (``fopid(**result.params)`` for a PI^lambda D^mu), the specifications
 re-measured on the tuned loop with :mod:`focontrol.analysis`, and the
-success flag with a plain-language message (DESIGN §3).
+success flag with a plain-language message (see docs/conventions.md).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""focontrol.ident (see DESIGN.md §1)."""
+"""focontrol.ident: placeholder for FO system identification (not implemented yet)."""
 
 from __future__ import annotations
 

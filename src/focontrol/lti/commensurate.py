@@ -6,7 +6,7 @@ lambda = s**q it becomes a rational function of lambda, whose roots map back
 to s = lambda**(1/q) on the principal Riemann sheet (Book §2.3.2.1).
 
 MATLAB's ``isstable`` truncates ``fix(a/a0)`` and so turns 0.29 into 28
-multiples of 0.01 (spec/ch13.md §4 item 21); here every order is rationalized
+multiples of 0.01 (docs/errata.md E13.21); here every order is rationalized
 with :class:`fractions.Fraction` and checked against a tolerance, so an order
 is either represented exactly or the model is reported non-commensurate.
 """
@@ -123,8 +123,8 @@ def commensurate_base(
 
     References
     ----------
-    Book §2.3.1 eq. (2.50), §2.3.2.3 eqs. (2.66)-(2.67); spec/ch01-03.md §4
-    items 5 and 23; spec/ch13.md §4 item 21 (no truncation).
+    Book §2.3.1 eq. (2.50), §2.3.2.3 eqs. (2.66)-(2.67); docs/errata.md
+    E1.5, E1.23; docs/errata.md E13.21 (no truncation).
     """
     tol = check_real("tol", tol, gt=0.0, lt=0.1)
     max_denominator = check_int("max_denominator", max_denominator, ge=1)
@@ -222,7 +222,7 @@ def principal_sheet_roots(
     numpy.ndarray of complex
         All s = |lambda|^(1/q) exp(j (arg lambda + 2 pi k)/q) with
         -pi < arg s <= pi, k integer. arg s = pi (within 1e-9) is the
-        negative real axis, where the principal branch of DESIGN §2 is
+        negative real axis, where the principal branch (docs/conventions.md) is
         still defined (s**1.5 + s**0.5 vanishes at s = -1); it is reported
         once as a real root. A root lambda = 0 gives s = 0 once per
         admissible branch.
@@ -241,8 +241,8 @@ def principal_sheet_roots(
 
     References
     ----------
-    Book §2.3.2.1, eqs. (2.57)-(2.60) with the errata spec/ch01-03.md §4
-    items 3 and 5 (lambda = s**(1/q) ... arg(-b)); Book §3.1.1 eq. (3.9).
+    Book §2.3.2.1, eqs. (2.57)-(2.60) with docs/errata.md E1.3
+    and E1.5 (lambda = s**(1/q) ... arg(-b)); Book §3.1.1 eq. (3.9).
     """
     q = check_real("q", q, gt=0.0)
     lr = as_complex_array("lam_roots", lam_roots, ndim=None).ravel() + 0j
@@ -259,7 +259,7 @@ def principal_sheet_roots(
         for k in range(kmin, kmax + 1):
             phi = (th + 2 * math.pi * k) / q
             if abs(phi - math.pi) <= btol or (integer and abs(phi + math.pi) <= btol):
-                phi = math.pi  # on the negative real axis (arg s = pi, DESIGN §2)
+                phi = math.pi  # on the negative real axis (arg s = pi, docs/conventions.md)
             elif abs(phi) >= math.pi - btol:
                 continue
             if all(abs(phi - f) > btol for f in phis):

@@ -5,7 +5,7 @@
 with transfer matrix G(s) = C (s^alpha I - A)^{-1} B + D (eq. (3.7)).
 :func:`realize` builds the controllable, observable and modal (diagonal or
 Jordan) canonical forms of a SISO FOTF (Book §3.1.2, eqs. (3.12)-(3.26),
-errata spec/ch01-03.md §4 item 12); :func:`ctrb`, :func:`obsv` and the rank
+docs/errata.md E1.12); :func:`ctrb`, :func:`obsv` and the rank
 tests implement Book §3.3-3.4 (eqs. (3.80), (3.100)): controllability and
 observability of a commensurate FO system are Kalman's rank conditions on
 (A, B) and (A, C).
@@ -86,7 +86,7 @@ class FOSS:
 
     References
     ----------
-    Book §3.1, eqs. (3.1)-(3.10); spec/ch01-03.md §1.22-1.23.
+    Book §3.1, eqs. (3.1)-(3.10).
 
     Examples
     --------
@@ -242,7 +242,7 @@ class FOSS:
 
         References
         ----------
-        Book §3.1.1, eq. (3.9); spec/ch01-03.md §1.23.
+        Book §3.1.1, eq. (3.9).
         """
         lam = np.linalg.eigvals(self._A)
         integer = abs(self.alpha - round(self.alpha)) <= ORDER_TOL
@@ -511,7 +511,7 @@ def realize(g: FOTF, form: str = "controllable") -> FOSS:
 
     References
     ----------
-    Book §3.1.2, eqs. (3.12)-(3.26); errata spec/ch01-03.md §4 item 12
+    Book §3.1.2, eqs. (3.12)-(3.26); docs/errata.md E1.12
     (the penultimate entry of (3.21) is D^alpha x_{n-1}).
     """
     from scipy import signal

@@ -22,7 +22,7 @@ den cancelled). So
 
 evaluated with the principal branch by :meth:`FOTF.__call__`.
 
-Differences from MATLAB's FOTF toolbox (spec/ch13.md §4), deliberately:
+Differences from MATLAB's FOTF toolbox (docs/errata.md E13), deliberately:
 ``feedback`` uses N1 D2 / (D1 D2 + N1 N2) with the orders of D2 (item 14)
 and is exact with delays; ``+`` accepts different delays; ``inv``/``/`` keep
 an exact exp(+T s) factor rather than a negative delay (items 15, 17);
@@ -153,7 +153,7 @@ class FOTF:
     References
     ----------
     Book §13.2, eqs. (13.43)-(13.47); Book §2.3.1, eq. (2.52); errata
-    spec/ch13.md §4 items 13-18.
+    docs/errata.md E13.13-18.
 
     Examples
     --------
@@ -350,14 +350,14 @@ class FOTF:
         Notes
         -----
         Equal orders are merged with the tolerance ``ORDER_TOL`` at every
-        construction (MATLAB's ``polyuniq`` uses ``==``, spec/ch13.md §4
-        item 18). Common non-monomial factors are cancelled only when num
+        construction (MATLAB's ``polyuniq`` uses ``==``, docs/errata.md
+        E13.18). Common non-monomial factors are cancelled only when num
         and den are proportional; no polynomial GCD is attempted. Cost
         O(n log n).
 
         References
         ----------
-        Book §13.2 (``simple``); spec/ch13.md §4 item 18.
+        Book §13.2 (``simple``); docs/errata.md E13.18.
         """
         return self._simplified()
 
@@ -446,7 +446,7 @@ class FOTF:
 
         References
         ----------
-        Book §13.2 (``inv``); spec/ch13.md §4 item 15.
+        Book §13.2 (``inv``); docs/errata.md E13.15.
         """
         if self._num.is_zero():
             raise ZeroDivisionError("cannot invert the zero model")
@@ -578,7 +578,7 @@ class FOTF:
         References
         ----------
         Book §2.3.3.2; Book §13.2.5 (``freqresp``, with the listing's
-        errata, spec/ch13.md §4 item 23).
+        errata, docs/errata.md E13.23).
         """
         scalar = np.ndim(s) == 0
         z = np.asarray(self._num(s))  # validates s
@@ -663,7 +663,7 @@ class FOTF:
         References
         ----------
         Book §2.3.1 eq. (2.55); Book §13.1.4 eqs. (13.27)-(13.29); errata
-        spec/ch13.md §4 items 21-22 (rounding with tolerance, not ``fix``).
+        docs/errata.md E13.21-22 (rounding with tolerance, not ``fix``).
         """
         max_degree = check_int("max_degree", max_degree, ge=1)
         g = self._simplified()
@@ -820,7 +820,7 @@ class FOTF:
         References
         ----------
         Book §2.3.2.1 (structural roots), §3.1.1 eq. (3.9); errata
-        spec/ch01-03.md §4 items 3, 5; Delves and Lyness, Math. Comp. 21
+        docs/errata.md E1.3, E1.5; Delves and Lyness, Math. Comp. 21
         (1967) 543-560 (argument principle).
         """
         return self._roots(self._den, "poles", max_degree, method, max_roots)
@@ -1136,7 +1136,7 @@ class FOTF:
 
         References
         ----------
-        Book §3.1.2, eqs. (3.12)-(3.26); errata spec/ch01-03.md §4 item 12.
+        Book §3.1.2, eqs. (3.12)-(3.26); docs/errata.md E1.12.
         """
         from .foss import realize
 
@@ -1284,8 +1284,8 @@ def fotf(*args: Any) -> FOTF:
 
     Notes
     -----
-    With vectors the numerator comes first, as in :class:`FOTF` (DESIGN
-    §3); MATLAB's ``fotf(a, na, b, nb, T)`` lists the denominator first.
+    With vectors the numerator comes first, as in :class:`FOTF`;
+    MATLAB's ``fotf(a, na, b, nb, T)`` lists the denominator first.
     Parsing is O(len(text)) plus the cost of the algebra it implies.
 
     References

@@ -18,7 +18,7 @@ Three read-only float64 arrays of equal length, ``coeffs``, ``orders`` and
 * terms whose orders and delays agree within ``ORDER_TOL`` (1e-10) are merged
   (orders and delays are first clustered in one dimension, so the merge does
   not depend on the order of the terms; MATLAB's ``polyuniq`` compares with
-  ``==`` and fails on 0.1 + 0.2 vs 0.3, spec/ch13.md §4 item 18);
+  ``==`` and fails on 0.1 + 0.2 vs 0.3, docs/errata.md E13.18);
 * orders within 1e-12 (relative) of a fraction p/q with q <= 1000 are
   snapped to float(p/q), so 0.2 + 0.4 is stored as 0.6 and 1.0000000000000002
   as 1;
@@ -29,7 +29,7 @@ Three read-only float64 arrays of equal length, ``coeffs``, ``orders`` and
 Evaluation uses the principal branch s**a = exp(a Log s), -pi < arg s <= pi
 (a signed zero imaginary part is read as +0), and exact integer powers for
 integer orders. Every evaluation of a model at complex s in focontrol goes
-through :meth:`FPoly.__call__` (DESIGN §1).
+through :meth:`FPoly.__call__`.
 """
 
 from __future__ import annotations
@@ -233,7 +233,7 @@ class FPoly:
     References
     ----------
     Book §2.3.1, eq. (2.52) (pseudo-polynomials); Book §13.2, eq. (13.43);
-    spec/ch13.md §4 item 18 (merge with a tolerance, not ``==``).
+    docs/errata.md E13.18 (merge with a tolerance, not ``==``).
 
     Examples
     --------
@@ -397,7 +397,7 @@ class FPoly:
 
         References
         ----------
-        DESIGN §2 (branch convention); Book §2.3.3.2.
+        docs/conventions.md (branch of s^a); Book §2.3.3.2.
         """
         scalar = np.ndim(s) == 0
         z = as_complex_array("s", s, ndim=None) + 0j  # -0.0 imaginary -> +0.0

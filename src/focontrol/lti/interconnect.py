@@ -4,7 +4,7 @@ The formulas are exact for quasi-polynomials: a loop delay stays a term
 delay of the closed-loop denominator, e.g. feedback(K exp(-L s)/(s + 1)) =
 K exp(-L s) / (s + 1 + K exp(-L s)). MATLAB's FOTF ``feedback`` adds the
 numerator orders of H instead of its denominator orders and is wrong with
-delays (spec/ch13.md §4 item 14); FOMCON refuses delayed loops.
+delays (docs/errata.md E13.14); FOMCON refuses delayed loops.
 """
 
 from __future__ import annotations
@@ -67,7 +67,7 @@ def feedback(sys1: Any, sys2: Any = 1, sign: int = -1) -> FOTF:
 
     References
     ----------
-    Book §13.2, eq. (13.47); errata spec/ch13.md §4 item 14.
+    Book §13.2, eq. (13.47); docs/errata.md E13.14.
 
     Examples
     --------

@@ -302,7 +302,7 @@ def parse_fotf(text: str) -> FOTF:
     References
     ----------
     Book §13.2 (models built from ``s = fotf('s')``, Ex. 12 with the errata
-    spec/ch13.md §4 item 19).
+    docs/errata.md E13.19).
 
     Examples
     --------

@@ -67,7 +67,7 @@ def plant_bode_figure(plant: Any = None, omega: Any = None) -> tuple[Any, Any]:
 
     References
     ----------
-    The paper Fig. 12, eq. (30) corrected (spec/ch17-18_appendix_paper.md §4 P-11).
+    The paper Fig. 12, eq. (30) corrected (docs/errata.md P-11).
     """
     from ..cases.torsional import torsional_three_inertia
 
@@ -113,7 +113,7 @@ def minor_loop_bode_figure(
 
     References
     ----------
-    The paper Fig. 15; spec/ch17-18_appendix_paper.md §2.1.6.
+    The paper Fig. 15.
     """
     from ..cases.paper_pidk import minor_loop
 
@@ -191,7 +191,7 @@ def two_inertia_step_figure(plant: Any = None, omega_ref: float = 10.0) -> tuple
 
     References
     ----------
-    The paper Fig. 14, eq. (31); spec/ch17-18_appendix_paper.md §1.A.9.
+    The paper Fig. 14, eq. (31); docs/errata.md P-9.
     """
     import control
     import matplotlib.pyplot as plt

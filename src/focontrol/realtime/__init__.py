@@ -1,4 +1,4 @@
-"""focontrol.realtime: streaming controllers, one sample in, one out (DESIGN.md §1).
+"""focontrol.realtime: streaming controllers, one sample in, one out.
 
 Book Ch. 12 and the paper §5: fractional-order PID controllers whose
 operators are discretized by :func:`focontrol.discretize`.

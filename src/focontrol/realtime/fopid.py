@@ -118,8 +118,8 @@ class FOPIDController:
     References
     ----------
     Book §12.2 (discrete FO operators); the paper §5.3–§5.4, eqs. (31)–(35)
-    (set-point-I PID^k, memory length) with spec/ch17-18_appendix_paper.md
-    §1.A.8 and §4 P-14–P-16; K. J. Åström, T. Hägglund, *Advanced PID
+    (set-point-I PID^k, memory length) with docs/errata.md P-14–P-16;
+    K. J. Åström, T. Hägglund, *Advanced PID
     Control* (2006), §3.5 (anti-windup).
 
     Examples

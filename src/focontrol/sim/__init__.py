@@ -2,8 +2,8 @@
 
 Blocks are discrete-time :class:`control.NonlinearIOSystem` objects with
 named signals; compose them with :func:`control.interconnect` and run them
-with :func:`control.input_output_response` (DESIGN §3: no block-diagram
-engine of our own).
+with :func:`control.input_output_response` (python-control's interconnection,
+no block-diagram engine of our own).
 """
 
 from __future__ import annotations

@@ -182,7 +182,7 @@ def fo_block(
     References
     ----------
     Book §13.3.1 (fractional-order operator block); the paper eqs.
-    (21)-(24), (33)-(34) with spec/ch17-18_appendix_paper.md §4 P-14-P-16.
+    (21)-(24), (33)-(34) with docs/errata.md P-14-P-16.
 
     Examples
     --------
@@ -383,7 +383,7 @@ def quantizer(
     References
     ----------
     The paper §5.5 (two 8000 pulse/rev encoders as speed sensors);
-    spec/ch17-18_appendix_paper.md §2.1.1.
+    docs/errata.md P-19.
     """
     q = check_real("step", step, gt=0.0)
     fn = math.floor if check_option("mode", mode, ("floor", "round")) == "floor" else round
@@ -568,7 +568,7 @@ def unit_delay(
     References
     ----------
     Book §13.3.1 (a low-pass element appended to avoid algebraic loops);
-    spec/ch17-18_appendix_paper.md §2.1.7 (one-sample computation delay).
+    the paper §5.4 (one-sample computation delay of the digital loop).
     """
     period = _dt("dt", dt)
     n = check_int("samples", samples, ge=1)

@@ -3,7 +3,7 @@
 Every Grünwald–Letnikov / Lubich convolution sum in focontrol goes through
 :func:`causal_convolve`, and every implicit linear GL/Lubich scheme (a
 lower-triangular Toeplitz system) goes through :func:`toeplitz_lower_solve`
-(DESIGN §1, "one numerical engine per concern"). Book §2.2.2, eqs. (2.35),
+(one numerical engine per concern). Book §2.2.2, eqs. (2.35),
 (2.42)–(2.45) give the sums these kernels evaluate.
 """
 

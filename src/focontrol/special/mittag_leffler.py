@@ -4,7 +4,7 @@
 E^gamma_{alpha,beta}(z) of Book eq. (13.5) (eqs. (13.1)-(13.3) and (2.28),
 (2.32) as special cases) and ``mittag_leffler_deriv`` its derivatives in z,
 eqs. (13.9)-(13.10). The power series of the book's ``ml_func`` loses every
-digit for moderate |z| (spec/ch13.md §1.1, caveats 1-4); here the series is
+digit for moderate |z| (docs/errata.md E13.4-5); here the series is
 used only for small |z| where its rounding error is negligible, and every
 other point goes through Garrappa's optimal parabolic contour inversion of
 the Laplace transform (see :mod:`focontrol.special._ml_opc`).
@@ -198,7 +198,7 @@ def mittag_leffler(
     References
     ----------
     Book §13.1.1, eqs. (13.1)-(13.8); Book §2.2.1, eqs. (2.28), (2.32);
-    errata spec/ch13.md §4 items 3-5 (the series fails in double precision,
+    docs/errata.md E13.3-5 (the series fails in double precision,
     so it is not used for large |z|). R. Garrappa, "Numerical evaluation of
     two and three parameter Mittag-Leffler functions", SIAM J. Numer. Anal.
     53 (2015) 1350-1369.
@@ -262,7 +262,7 @@ def mittag_leffler_deriv(
 
     References
     ----------
-    Book §13.1.1, eqs. (13.9)-(13.10); errata spec/ch13.md §4 item 3 (the
+    Book §13.1.1, eqs. (13.9)-(13.10); docs/errata.md E13.3 (the
     derivative is in z, not t). R. Garrappa, M. Popolizio, "Computing the
     matrix Mittag-Leffler function with applications to fractional calculus",
     J. Sci. Comput. 77 (2018) 129-153.

@@ -3,7 +3,7 @@
 Book §12.2.1 (FIR filter of the GL expansion, ``dfod2``), Book §2.2.2 /
 Lubich (1986) for the order-p generating functions, and the paper's
 sampling-time-scaling (STS) realization, eqs. (23)–(24) and (33)–(34) with
-the corrections of spec/ch17-18_appendix_paper.md §4 (P-14, P-15, P-16):
+the corrections of docs/errata.md (P-14, P-15, P-16):
 the index of c_j is j (not i), and every power with a zero base is zero,
 0^0 included (alpha = 1).
 

@@ -1,7 +1,7 @@
 """Impulse- and step-response-invariant IIR fits of s^alpha (Book §12.2.3, Table 12.1).
 
 The book gives only the calling syntax of ``irid_fod``, ``srid_fod`` and
-``irid_folpf``; the algorithms follow spec/ch12.md §1.7 (the public 2009
+``irid_folpf``; the algorithms follow the published algorithms (the public 2009
 MATLAB versions, re-derived, no code copied):
 
 * irid: the first L = 200 samples of T h(nT), h(t) = t^(rho-1)/Gamma(rho)
@@ -14,7 +14,7 @@ MATLAB versions, re-derived, no code copied):
 * irid_folpf: (tau s + 1)^-alpha, L = 4 tau/T samples of
   T tau^-alpha t^(alpha-1) exp(-t/tau)/Gamma(alpha), Prony N/N.
 
-Errata used (spec/ch12.md §4 item 8): the book's printed Example 5
+Errata used (docs/errata.md E12.8): the book's printed Example 5
 numerators are the correct ones times sqrt(T); the printed, rounded srid
 G2(z) is unstable while the full-precision fit is not.
 """
@@ -220,7 +220,7 @@ def irid_folpf(tau: float, alpha: float, dt: float, N: int = 4) -> DiscreteFilte
 
     References
     ----------
-    Book §12.3.2, Table 12.1, Example 6; spec/ch12.md §1.7.
+    Book §12.3.2, Table 12.1, Example 6; docs/errata.md E12.8.
 
     Examples
     --------

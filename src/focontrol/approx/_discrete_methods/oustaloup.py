@@ -1,7 +1,7 @@
 """Discrete Oustaloup filters: pole-zero matching and prewarped Tustin (Book §12.1.2, §12.2.2).
 
 The continuous Oustaloup filter of s^gamma (Book eqs. (12.2)–(12.3), product
-over k = 1..N as corrected in spec/ch12.md §4 item 1) has real zeros
+over k = 1..N as corrected in docs/errata.md E12.1) has real zeros
 -w'_k and poles -w_k,
 
     w'_k = wb wu^((2k-1-gamma)/N),  w_k = wb wu^((2k-1+gamma)/N),
