@@ -185,6 +185,8 @@ def test_tune_defaults_left_to_the_library(monkeypatch, capsys) -> None:
         (["tune", "amigo", "1", "2"], "PLANT must be one model or the three numbers K L T"),
         (["tune", "newton", G], "invalid choice: 'newton'"),
         (["analyze", "1/(s+"], "MODEL: invalid model string"),
+        (["bode", "missing.json"], "cannot read model file 'missing.json'"),
+        (["tune", "fmigo", "{}.json"], "cannot read model file"),
     ],
 )
 def test_bad_input_exits_2_with_one_line(argv, message, capsys) -> None:

@@ -57,12 +57,10 @@ def _jobs(model_json: str) -> dict[str, Job]:
             _argv("codegen s^0.5 --dt 0.01 --method sts --n 8 --name half --out c --json")
         ),
         "tune_amigo": Job(_argv("tune amigo 1 0.5 2 --structure pid --json --save c.json")),
-        "tune_optimal_tty": Job(OPT, tty=True),
-        "tune_optimal_pipe": Job((*OPT, "--json")),
+        "tune_optimal_tty": Job((*OPT, "--json"), tty=True),
         "identify": Job(("identify", "data.csv")),
         "demo": Job(("demo", *DEMO, "--no-figures", "--json", "--out", "demo")),
         "bad_model": Job(("analyze", "1/(s+")),
-        "bad_file": Job(("bode", "missing.json")),
     }
     # a port out of range is refused before any server starts (with or without the app)
     jobs["app"] = Job(("app", "--no-browser", "--port", "70000"))
@@ -178,17 +176,19 @@ def test_tune_equals_library_and_saves_controller(runs) -> None:
     assert out["success"] == res.success and out["message"] == res.message
     saved = json.loads((runs[1] / "c.json").read_text())
     assert foc.FOTF.from_dict(saved) == res.controller
-    out = json.loads(_ok(runs, "tune_optimal_pipe").stdout)
+    out = json.loads(_ok(runs, "tune_optimal_tty").stdout)  # stdout a pipe, stderr a TTY
     res = foc.tune_optimal("1/(s+1)^3", "pi", maxfev=8)
     assert out["params"] == pytest.approx(res.params, rel=1e-10)
     assert _num(out["achieved"]["itae"]) == pytest.approx(res.achieved["itae"], rel=1e-10)
 
 
-def test_progress_bar_on_a_terminal_only(runs) -> None:
+def test_progress_bar_on_a_terminal(runs) -> None:
+    # off a terminal there is no bar unless asked: test_cli_inprocess.py (stderr captured)
     tty = _ok(runs, "tune_optimal_tty")
     assert "tune optimal:" in tty.stderr and "/8 [" in tty.stderr and "eval" in tty.stderr
-    assert "method      optimal" in tty.stdout  # the result itself is not on the terminal
-    assert _ok(runs, "tune_optimal_pipe").stderr == ""  # same work, stderr not a terminal
+    assert "tune optimal" not in tty.stdout  # the result itself is not on the terminal
+    for key in ("step", "tune_amigo", "codegen"):  # short work, stderr a pipe: nothing
+        assert runs[0][key].stderr == "", key
 
 
 def test_demo_json(runs) -> None:
@@ -226,9 +226,6 @@ def test_bad_input_one_line_exit_2(runs) -> None:
         "focontrol analyze: error: MODEL: invalid model string: unexpected end of text "
         "at position 5"
     ]
-    r = runs[0]["bad_file"]
-    assert r.returncode == 2 and "cannot read model file 'missing.json'" in r.stderr
-    assert "Traceback" not in r.stderr
 
 
 def test_every_tuning_method_has_a_command() -> None:
