@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .._typing import ArrayLike, ComplexArray
+from .._typing import ArrayLike, ComplexArray, FloatArray
 from .._validation import as_complex_array, check_option, check_real
 from .commensurate import commensurate_base, lambda_polynomial, principal_sheet_roots
 from .fpoly import ORDER_TOL, FPoly
@@ -537,25 +537,11 @@ def realize(g: FOTF, form: str = "controllable") -> FOSS:
         raise ValueError(f"the lambda-degree {n} is too high for a realization (q={q!r})")
     if b.size - 1 > n:
         raise ValueError(f"g must be proper in lambda = s^{q!r}: got {h!r}")
+    if form in ("controllable", "observable") or n == 0:
+        return _companion(b, a, q, form == "observable")
     lead = a[0]
     a = a / lead
     b = np.concatenate([np.zeros(n + 1 - b.size), b]) / lead
-    if n == 0:
-        return FOSS(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[b[0]]], q)
-    asc_a = a[::-1]  # a_0 .. a_n
-    asc_b = b[::-1]
-    bn = asc_b[n]
-    cvec = asc_b[:n] - bn * asc_a[:n]
-    if form in ("controllable", "observable"):
-        A = np.zeros((n, n))
-        A[np.arange(n - 1), np.arange(1, n)] = 1.0
-        A[n - 1, :] = -asc_a[:n]
-        B = np.zeros((n, 1))
-        B[n - 1, 0] = 1.0
-        C = cvec.reshape(1, n)
-        if form == "observable":
-            return FOSS(A.T, C.T, B.T, [[bn]], q)
-        return FOSS(A, B, C, [[bn]], q)
     r, p, k = signal.residue(b, a)
     blocks: list[tuple[complex, list[complex]]] = []
     i = 0
@@ -584,6 +570,32 @@ def realize(g: FOTF, form: str = "controllable") -> FOSS:
     if np.all(An.imag == 0) and np.all(Cn.imag == 0) and d.imag == 0:
         return FOSS(An.real, Bn.real, Cn.real, [[d.real]], q)
     return FOSS(An, Bn, Cn, [[d]], q)
+
+
+def _companion(b: FloatArray, a: FloatArray, q: float, observable: bool = False) -> FOSS:
+    """Controllable (or observable) companion realization of b(lambda)/a(lambda).
+
+    ``b``, ``a``: highest power first, deg b <= deg a = n (Book eqs. (3.13)-(3.15)).
+    """
+    n = a.size - 1
+    lead = a[0]
+    a = a / lead
+    b = np.concatenate([np.zeros(n + 1 - b.size), b]) / lead
+    if n == 0:
+        return FOSS(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[b[0]]], q)
+    asc_a = a[::-1]  # a_0 .. a_n
+    asc_b = b[::-1]
+    bn = asc_b[n]
+    cvec = asc_b[:n] - bn * asc_a[:n]
+    A = np.zeros((n, n))
+    A[np.arange(n - 1), np.arange(1, n)] = 1.0
+    A[n - 1, :] = -asc_a[:n]
+    B = np.zeros((n, 1))
+    B[n - 1, 0] = 1.0
+    C = cvec.reshape(1, n)
+    if observable:
+        return FOSS(A.T, C.T, B.T, [[bn]], q)
+    return FOSS(A, B, C, [[bn]], q)
 
 
 def _ab(name: str, sys: Any, other: Any, which: str) -> tuple[Any, Any]:
