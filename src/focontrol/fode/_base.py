@@ -140,6 +140,13 @@ class _Problem:
 
         return f
 
+    def list_value(self, out: Any) -> list[float]:
+        """Slow path of :meth:`list_rhs`: fun's value as floats, checked."""
+        vals: list[float] = self._coerce(out).tolist()
+        if not all(math.isfinite(v) for v in vals):
+            raise _StepFailure("fun returned a non-finite value")
+        return vals
+
     def list_rhs(self) -> Callable[[float, list[float]], list[float]]:
         """fun for a small system as a list -> list function (counts, checks)."""
         fun, array, ndarray, f64 = self._fun, np.array, np.ndarray, np.dtype(np.float64)
@@ -150,12 +157,10 @@ class _Problem:
             out = fun(t, array(y))
             if type(out) is ndarray and out.shape == shape and out.dtype is f64:
                 vals: list[float] = out.tolist()
-            else:
-                vals = self._coerce(out).tolist()
-            total = sum(vals)
-            if total - total != 0.0 and not all(math.isfinite(v) for v in vals):
-                raise _StepFailure("fun returned a non-finite value")
-            return vals
+                total = sum(vals)
+                if total - total == 0.0:
+                    return vals
+            return self.list_value(out)
 
         return f
 

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from operator import mul
+from operator import add, mul, sub
 from typing import Any
 
 import numpy as np
@@ -147,13 +147,28 @@ def _pece_scalar(
     return _Outcome(y.T.copy(), True, _DONE)
 
 
+def _by_step(memory: _Memory) -> list[list[list[list[float]]]]:
+    """Near-field kernels ordered for the float path: ``out[r][d][c] = [k_d..k_1]``."""
+    near = memory.near_lists()
+    return [
+        [[near[c][r][d] for c in range(memory.n_cols)] for d in range(_BLOCK + 1)]
+        for r in range(memory.n_ker)
+    ]
+
+
 def _pece_lists(
     prob: _Problem, memory: _Memory, offsets: Offsets, scales: list[FloatArray],
     gamma: FloatArray, mu: int,
 ) -> _Outcome:
+    # the per-component work goes through map() (C loops, no Python frames)
     n, size = prob.n, prob.size
-    cols = range(n)
     f = prob.list_rhs()
+    fun, array, ndarray, f64, value = prob._fun, np.array, np.ndarray, np.dtype(np.float64), (
+        prob.list_value
+    )
+    shape = (n,)
+    fsum, fmap, fadd, fmul, lappend = sum, map, add, mul, list.append
+    muls = [mul] * n
     y = np.empty((size, n))
     y0 = prob.y0_cols().tolist()
     y[0] = y0
@@ -163,7 +178,7 @@ def _pece_lists(
     except _StepFailure as exc:
         return _failed(prob, y, 0, exc)
     off_p, off_c = offsets(np.array(f0))
-    near = memory.near_lists()
+    kp, kc = _by_step(memory)
     sp, sc = scales[0].tolist(), scales[1].tolist()
     g = gamma.tolist()
     far, signal = memory.far, memory.signal
@@ -174,40 +189,52 @@ def _pece_lists(
     for a in range(0, size, _BLOCK):
         b = min(a + _BLOCK, size)
         tl = t_all[a:b].tolist()
-        fl = far[a:b].transpose(2, 1, 0).tolist()  # [c][r][d]
-        opl, ocl = off_p[a:b].T.tolist(), off_c[a:b].T.tolist()
-        cur: list[list[float]] = [[] for _ in cols]
+        fl = far[a:b].tolist()  # [d][r][c]
+        opl, ocl = off_p[a:b].tolist(), off_c[a:b].tolist()  # [d][c]
+        cur: list[list[float]] = [[] for _ in range(n)]
         rows: list[list[float]] = []
         d0 = 0
         if a == 0:
-            for c in cols:
-                cur[c].append(f0[c])
+            any(fmap(lappend, cur, f0))
             rows.append(y0)
             d0 = 1
         d = d0
         try:
             for d in range(d0, b - a):
                 tn = tl[d]
-                yp = [0.0] * n
-                base = [0.0] * n
-                for c in cols:
-                    cc, kk, ff = cur[c], near[c], fl[c]
-                    yp[c] = opl[c][d] + sp[c] * (ff[0][d] + sum(map(mul, kk[0][d], cc)))
-                    base[c] = ocl[c][d] + sc[c] * (ff[1][d] + sum(map(mul, kk[1][d], cc)))
-                fp = f(tn, yp)
-                yn = [base[c] + g[c] * fp[c] for c in cols]
+                fd = fl[d]
+                near_p = fmap(fsum, fmap(fmap, muls, kp[d], cur))
+                yp = list(fmap(fadd, opl[d], fmap(fmul, sp, fmap(fadd, fd[0], near_p))))
+                near_c = fmap(fsum, fmap(fmap, muls, kc[d], cur))
+                base = list(fmap(fadd, ocl[d], fmap(fmul, sc, fmap(fadd, fd[1], near_c))))
+                out = fun(tn, array(yp))
+                if type(out) is ndarray and out.shape == shape and out.dtype is f64:
+                    fp = out.tolist()
+                    total = fsum(fp)
+                    if total - total != 0.0:
+                        fp = value(out)
+                else:
+                    fp = value(out)
+                yn = list(fmap(fadd, base, fmap(fmul, g, fp)))
                 for _ in range(mu - 1):
-                    fy = f(tn, yn)
-                    yn = [base[c] + g[c] * fy[c] for c in cols]
+                    yn = list(fmap(fadd, base, fmap(fmul, g, f(tn, yn))))
                 if not _finite(yn):
                     raise _StepFailure("the solution is not finite")
-                fn = f(tn, yn)
+                out = fun(tn, array(yn))
+                if type(out) is ndarray and out.shape == shape and out.dtype is f64:
+                    fn = out.tolist()
+                    total = fsum(fn)
+                    if total - total != 0.0:
+                        fn = value(out)
+                else:
+                    fn = value(out)
                 rows.append(yn)
-                for c in cols:
-                    cur[c].append(fn[c])
+                any(fmap(lappend, cur, fn))  # cur[c].append(fn[c]) for every c
         except _StepFailure as exc:
+            prob.nfev += (len(rows) - d0) * 2 + 1  # the failing step made at least one call
             y[a : a + len(rows)] = rows
             return _failed(prob, y, a + d, exc)
+        prob.nfev += (b - a - d0) * 2
         y[a:b] = rows
         signal[a:b] = np.array(cur).T
         memory.close_leaf(b)
