@@ -26,6 +26,7 @@ pytestmark = [
     pytest.mark.skipif(not os.path.exists(CHROMIUM), reason="Debian's chromium is not installed"),
 ]
 sync_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed")
+expect = sync_api.expect
 pytest.importorskip("panel", reason="the [app] extra (panel) is not installed")
 
 BOOK = "1/(0.8s^2.2+0.5s^0.9+1)"
@@ -87,8 +88,12 @@ def page(server: str, browser: Any, tmp_path: Path) -> Iterator[Any]:
     ctx.close()
 
 
+def _cell(pg: Any, name: str, row: int = 0) -> Any:
+    return pg.locator(f"tr[data-row='{row}'] td[data-metric='{name}']")
+
+
 def _metric(pg: Any, name: str, row: int = 0) -> str:
-    return str(pg.locator(f"tr[data-row='{row}'] td[data-metric='{name}']").inner_text())
+    return str(_cell(pg, name, row).inner_text())
 
 
 def _set_plant(pg: Any, text: str) -> None:
@@ -108,14 +113,15 @@ def test_page_loads_with_the_library_margins(page: Any) -> None:
 def test_tuning_run_shows_library_margins(page: Any) -> None:
     plant = "exp(-0.5s)/(2s+1)"
     _set_plant(page, plant)
-    page.wait_for_function("() => !document.body.innerText.includes('computing')")
+    L0 = foc.fopid(1.2, 1.0, 1.0, 0.9, 1.0) * foc.fotf(plant)
+    expect(_cell(page, "pm")).to_have_text(f"{foc.margin(L0)[1]:.4g} deg")
     page.locator(".fc-tune button").click()
     ref = foc.tune_fmigo(foc.fotf(plant), 1.4)
     _, pm, _, _ = foc.margin(ref.controller * foc.fotf(plant))
-    page.wait_for_function(
-        "(pm) => { const c = document.querySelector(\"tr[data-row='0'] td[data-metric='pm']\");"
-        " return c && c.innerText === pm; }", arg=f"{pm:.4g} deg", timeout=120_000)
-    assert "PI^lam" in page.locator(".fc-metrics").inner_text()
+    expect(_cell(page, "pm")).to_have_text(f"{pm:.4g} deg", timeout=120_000)
+    ms = foc.hinfnorm(foc.feedback(1.0, ref.controller * foc.fotf(plant)))[0]
+    expect(_cell(page, "ms")).to_have_text(f"{ms:.4g}")
+    assert "PI^lam" in page.locator("tr[data-row='0']").inner_text()
 
 
 def test_slider_change_updates_plot_and_metrics(page: Any) -> None:
@@ -125,17 +131,14 @@ def test_slider_change_updates_plot_and_metrics(page: Any) -> None:
     box.press("Enter")
     L = foc.fopid(2.5, 1.0, 1.0, 0.9, 1.0) * foc.fotf(BOOK)
     _, pm, _, _ = foc.margin(L)
-    page.wait_for_function(
-        "(pm) => document.querySelector(\"tr[data-row='0'] td[data-metric='pm']\")"
-        ".innerText === pm", arg=f"{pm:.4g} deg")
+    expect(_cell(page, "pm")).to_have_text(f"{pm:.4g} deg")
     assert _metric(page, "pm") != before
 
 
 def test_bad_model_string_shows_error_and_keeps_design(page: Any) -> None:
     before = _metric(page, "pm")
     _set_plant(page, "1/(s^0.5+")
-    page.wait_for_selector(".fc-error", state="visible")
-    assert "not a model" in page.locator(".fc-error").inner_text()
+    expect(page.locator(".fc-error")).to_contain_text("not a model")
     assert _metric(page, "pm") == before
 
 

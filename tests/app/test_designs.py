@@ -44,14 +44,23 @@ def test_report_equals_library_values() -> None:
     assert abs(r.y_step[-1] - 1.0) < 0.02  # integral action
 
 
+DEFAULTS = {"Kp": 0.5, "Ki": 0.2, "Kd": 0.1, "lam": 0.9, "mu": 0.5}
+
+
+def r_params(names: tuple[str, ...]) -> dict[str, float]:
+    return {n: DEFAULTS[n] for n in names}
+
+
 def test_every_book_case_and_structure_evaluates() -> None:
-    defaults = {"Kp": 0.5, "Ki": 0.2, "Kd": 0.1, "lam": 0.9, "mu": 0.5}
-    for plant in BOOK_PLANTS.values():
-        for structure, (_, names) in STRUCTURES.items():
-            r = evaluate(Design(plant, structure, {n: defaults[n] for n in names}))
-            assert math.isfinite(r.pm) or math.isinf(r.pm) or math.isnan(r.pm)
-            assert np.all(np.isfinite(r.y_step))
-            assert (len(r.t) == 0) == (not r.stable)
+    cases = [(plant, "PI^lam") for plant in BOOK_PLANTS.values()]
+    cases += [("exp(-s)/(s+1)^3", s) for s in STRUCTURES if s != "PI^lam"]
+    for plant, structure in cases:
+        names = STRUCTURES[structure][1]
+        r = evaluate(Design(plant, structure, r_params(names)))
+        assert r.pm == foc.margin(Design(plant, structure, r_params(names)).controller()
+                                  * foc.fotf(plant))[1] or math.isnan(r.pm)
+        assert np.all(np.isfinite(r.y_step))
+        assert (len(r.t) == 0) == (not r.stable)
 
 
 def test_unstable_design_has_no_response_curve() -> None:
@@ -102,10 +111,20 @@ def test_python_export_runs(tmp_path: object) -> None:
 
 
 def test_c_export_for_each_structure() -> None:
+    from focontrol.app._designs import _stream_gains
+
+    w = np.logspace(-2, 1, 7)
     for structure, (_, names) in STRUCTURES.items():
         params = {n: {"Kp": 1.0, "Ki": 0.5, "Kd": 0.2, "lam": 0.8, "mu": 0.6}[n] for n in names}
-        code = export_c(Design(BOOK, structure, params), 0.01, "ctl")
+        d = Design(BOOK, structure, params)
+        code = export_c(d, 0.01, "ctl")
         assert "ctl" in code and "#include" in code
+        # the streamed PI^lam D^mu is the same controller
+        kp, ki, kd, lam, mu = _stream_gains(d)
+        np.testing.assert_allclose(foc.fopid(kp, ki, kd, lam, mu)(1j * w), d.controller()(1j * w),
+                                   rtol=1e-12)
+    with pytest.raises(ValueError, match=r"lam = 1.5 > 1"):
+        export_c(Design(BOOK, "FPI (Kp s + Ki)/s^lam", {"Kp": 1.0, "Ki": 1.0, "lam": 1.5}), 0.01)
 
 
 def test_fast_tuner_gives_the_library_design() -> None:

@@ -200,10 +200,11 @@ def parse_plant(text: str) -> Any:
         raise ValueError(f"plant {text!r} is not a model: {exc}") from exc
 
 
-def _continuous_phase(h: Any, omega: FloatArray) -> FloatArray:
-    """Exact phase in degrees, continuous in omega (Book §2.3.3)."""
-    ph = np.unwrap(np.angle(h))
-    return np.asarray(np.degrees(ph), dtype=float)
+def _continuous_phase(loop: Any, omega: FloatArray) -> FloatArray:
+    """Exact principal-branch phase in degrees, continuous in omega (Book §2.3.3)."""
+    from ..analysis.frequency import _exact_phase
+
+    return np.asarray(np.degrees(_exact_phase(loop, omega)), dtype=float)
 
 
 def _response_horizon(wcp: float, wcg: float) -> float:
@@ -253,7 +254,7 @@ def evaluate(design: Design, *, omega_num: int = 400) -> DesignReport:
     h = np.asarray(L.frequency_response(omega))
     with np.errstate(divide="ignore"):
         mag_db = 20.0 * np.log10(np.abs(h))
-    phase = _continuous_phase(h, omega)
+    phase = _continuous_phase(L, omega)
     horizon = _response_horizon(wcp, wcg)
     t = np.linspace(0.0, horizon, 1001)
     if report.stable:
@@ -476,12 +477,38 @@ def export_python(design: Design) -> str:
     )
 
 
+def _stream_gains(design: Design) -> tuple[float, float, float, float, float]:
+    """(Kp, Ki, Kd, lam, mu) of the parallel PI^lam D^mu equal to the design.
+
+    PI^lam is Kd = 0, PD^mu is Ki = 0, and the FPI (Kp s + Ki)/s^lam is
+    Ki s^-lam + Kp s^(1-lam): for lam < 1 a D^(1-lam) term of gain Kp, for
+    lam = 1 the PI. An FPI with lam > 1 has no such form.
+    """
+    p = design.params
+    if design.structure == "PI^lam D^mu":
+        return p["Kp"], p["Ki"], p["Kd"], p["lam"], p["mu"]
+    if design.structure == "PI^lam":
+        return p["Kp"], p["Ki"], 0.0, p["lam"], 1.0
+    if design.structure == "PD^mu":
+        return p["Kp"], 0.0, p["Kd"], 1.0, p["mu"]
+    lam = p["lam"]
+    if abs(lam - 1.0) < 1e-12:
+        return p["Kp"], p["Ki"], 0.0, 1.0, 1.0
+    if lam < 1.0:
+        return 0.0, p["Ki"], p["Kp"], lam, 1.0 - lam
+    raise ValueError(
+        f"an FPI with lam = {lam:g} > 1 has a fractional integral Kp s^(1-lam) that the "
+        "streaming PI^lam D^mu cannot realize; discretize it with focontrol.discretize"
+    )
+
+
 def export_c(design: Design, dt: float, name: str = "focontrol_controller") -> str:
     """C99 code of the design's controller discretized at step dt.
 
-    A PI^lam D^mu becomes :class:`focontrol.realtime.FOPIDController` (the
-    paper's sampling-time-scaling realization); the other structures are
-    discretized with :func:`focontrol.discretize` (Tustin + CFE).
+    Every structure is written as the parallel PI^lam D^mu of
+    :class:`focontrol.realtime.FOPIDController` (the paper's
+    sampling-time-scaling realization, memory min(1000 dt, 10 s)), whose
+    generated C computes the same outputs as the Python controller.
 
     Parameters
     ----------
@@ -500,24 +527,18 @@ def export_c(design: Design, dt: float, name: str = "focontrol_controller") -> s
     Raises
     ------
     ValueError
-        If ``dt`` is not positive.
+        If ``dt`` is not positive, or an FPI has lam > 1.
 
     References
     ----------
-    Book §12.2; the paper eqs. (33)-(34).
+    Book §12.2; the paper eqs. (23), (33)-(34).
     """
-    from ..approx import discretize
     from ..codegen import to_c
     from ..realtime import FOPIDController
 
     if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
         raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
-    if design.structure == "PI^lam D^mu":
-        p = design.params
-        obj: Any = FOPIDController(
-            p["Kp"], p["Ki"], p["Kd"], p["lam"], p["mu"], dt, memory=min(1000 * dt, 10.0)
-        )
-    else:
-        obj = discretize(design.controller(), dt, method="tustin-cfe")
-    code = to_c(obj, name)
+    kp, ki, kd, lam, mu = _stream_gains(design)
+    ctl = FOPIDController(kp, ki, kd, lam, mu, dt, memory=min(1000 * dt, 10.0))
+    code = to_c(ctl, name)
     return f"{code.header}\n/* ---- {name}.c ---- */\n{code.source}"

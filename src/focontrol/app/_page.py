@@ -85,29 +85,29 @@ class DesignerPage:
         self.compared: list[tuple[Design, DesignReport]] = []
         self._generation = 0
 
-        self.case = pn.widgets.Select(name="Book case", options=list(BOOK_PLANTS), width=330)
-        self.plant = pn.widgets.TextInput(name="Plant G(s)", value=first, width=330,
+        self.case = pn.widgets.Select(label="Book case", options=list(BOOK_PLANTS), width=330)
+        self.plant = pn.widgets.TextInput(label="Plant G(s)", value=first, width=330,
                                           css_classes=["fc-plant"])
-        self.structure = pn.widgets.Select(name="Controller structure", options=list(STRUCTURES),
+        self.structure = pn.widgets.Select(label="Controller structure", options=list(STRUCTURES),
                                            value=self.design.structure, width=330)
         self.sliders = {
             name: pn.widgets.EditableFloatSlider(
-                name=name, start=lo, end=hi, step=0.01, value=self.design.params.get(name, dflt),
+                label=name, start=lo, end=hi, step=0.01, value=self.design.params.get(name, dflt),
                 width=330, css_classes=[f"fc-param-{name}"],
             )
             for name, (lo, hi, dflt) in PARAM_RANGES.items()
         }
-        self.tuner = pn.widgets.Select(name="Tuning method", options=list(TUNERS), width=330)
-        self.spec_wc = pn.widgets.FloatInput(name="wc (rad/s)", value=1.0, start=1e-6, width=105)
-        self.spec_pm = pn.widgets.FloatInput(name="pm (deg)", value=60.0, start=1.0, end=179.0,
+        self.tuner = pn.widgets.Select(label="Tuning method", options=list(TUNERS), width=330)
+        self.spec_wc = pn.widgets.FloatInput(label="wc (rad/s)", value=1.0, start=1e-6, width=105)
+        self.spec_pm = pn.widgets.FloatInput(label="pm (deg)", value=60.0, start=1.0, end=179.0,
                                              width=105)
-        self.spec_ms = pn.widgets.FloatInput(name="Ms", value=1.4, start=1.05, width=105)
-        self.tune_button = pn.widgets.Button(name="Tune", button_type="primary", width=330,
+        self.spec_ms = pn.widgets.FloatInput(label="Ms", value=1.4, start=1.05, width=105)
+        self.tune_button = pn.widgets.Button(label="Tune", color="primary", width=330,
                                              css_classes=["fc-tune"])
-        self.compare_button = pn.widgets.Button(name="Add to comparison", width=160,
+        self.compare_button = pn.widgets.Button(label="Add to comparison", width=160,
                                                 css_classes=["fc-compare"])
-        self.clear_button = pn.widgets.Button(name="Clear comparison", width=160)
-        self.dt = pn.widgets.FloatInput(name="C code: dt (s)", value=0.01, start=1e-6, width=330)
+        self.clear_button = pn.widgets.Button(label="Clear comparison", width=160)
+        self.dt = pn.widgets.FloatInput(label="C code: dt (s)", value=0.01, start=1e-6, width=330)
         self.progress = pn.indicators.Progress(active=False, visible=False, width=330,
                                                css_classes=["fc-progress"])
         self.status = pn.pane.Markdown("", width=330, css_classes=["fc-status"])
@@ -116,7 +116,7 @@ class DesignerPage:
         self.metrics = pn.pane.HTML("", css_classes=["fc-metrics"], sizing_mode="stretch_width")
         self.downloads = pn.Row(
             pn.widgets.FileDownload(callback=self._json_file, filename="design.json",
-                                    label="JSON", button_type="success", width=100,
+                                    label="JSON", color="success", width=100,
                                     css_classes=["fc-export-json"]),
             pn.widgets.FileDownload(callback=self._python_file, filename="design.py",
                                     label="Python", width=100, css_classes=["fc-export-py"]),
@@ -214,7 +214,7 @@ class DesignerPage:
 
     def _on_typed(self, event: Any) -> None:
         # a value typed in the box (not a drag) has no throttled event
-        if self.sliders[event.obj.name].value_throttled != event.new:
+        if event.obj.value_throttled != event.new:
             self._on_change(event)
 
     def _on_tuner(self, *_: Any) -> None:
