@@ -10,11 +10,15 @@ k (10 values) x L/T (5) x mesh damping (4) x backlash (5) x computation delay
   processes (cluster start-up timed separately, not in the rate),
 
 and reported as points per second, speed-up against serial and parallel
-efficiency. The scheduling overhead per point is measured twice: with a
-no-op point function on 2 workers (wall time / points: the whole cost of a
-Dask round trip per point), and on the paper sweep as (workers x wall -
-summed in-worker time) / points. Every run is checked to give the same
-table as the serial one (wall times aside). Imports and first-call set-up
+efficiency. The scheduling overhead per point is measured three ways: with a
+no-op point function on 2 workers (wall time and CPU time per point: the
+whole cost of a Dask round trip), on the paper sweep as the worker idle
+time per point ((workers x wall - summed in-worker time) / points), and as
+the extra CPU per point (client + scheduler + workers, minus the CPU of the
+serial run). On a shared, oversubscribed machine the wall-clock figures
+measure the machine's load as much as the sweep; the CPU figures do not.
+Every run is checked to give the same table as the serial one (wall times
+aside). Imports and first-call set-up
 are done before each clock starts (one warm-up point in this process and in
 every worker).
 
@@ -68,6 +72,19 @@ def timed(fn: Any) -> tuple[float, Any]:
     return time.perf_counter() - t0, out
 
 
+def worker_cpu() -> float:
+    """CPU seconds (user + system) of the calling worker process so far."""
+    import psutil
+
+    t = psutil.Process().cpu_times()
+    return float(t.user + t.system)
+
+
+def cluster_cpu(c: Any) -> float:
+    """CPU seconds of this process (client and scheduler) plus every worker."""
+    return time.process_time() + sum(c.run(worker_cpu).values())
+
+
 def main() -> None:
     import distributed
     import pandas as pd
@@ -77,13 +94,14 @@ def main() -> None:
     n = ap.parse_args().points
     func = partial(paper_pidk_point, duration=0.2, load_time=0.1)
     grid = points(n)
-    print(f"{len(grid)} points of the paper sweep (0.2 s simulated per point)")
+    print(f"{len(grid)} points of the paper sweep (0.2 s simulated per point)", flush=True)
     func(**grid[0])  # imports and first-call set-up outside the timings
+    cpu0 = time.process_time()
     t_ser, ref = timed(lambda: foc.sweep(func, grid, progress=False))
+    cpu_ser = time.process_time() - cpu0
     work = float(ref["wall_time"].sum())
-    print(f"serial      : {t_ser:8.1f} s  {n / t_ser:7.2f} pt/s  "
-          f"(mean point {1e3 * work / n:.1f} ms)")  # fmt: skip
-    rates = {"serial": n / t_ser}
+    print(f"serial      : {t_ser:8.1f} s  {n / t_ser:7.2f} pt/s  (mean point {1e3 * work / n:.1f} "
+          f"ms wall, {1e3 * cpu_ser / n:.1f} ms CPU)", flush=True)  # fmt: skip
     for workers in (1, 2):
         t0 = time.perf_counter()
         with (
@@ -94,24 +112,36 @@ def main() -> None:
         ):
             start = time.perf_counter() - t0
             c.run(warm_up)
+            c0 = cluster_cpu(c)
             t, df = timed(lambda c=c: foc.sweep(func, grid, scheduler=c, progress=False))
+            extra = (cluster_cpu(c) - c0 - cpu_ser) / n
             pd.testing.assert_frame_equal(df.drop(columns="wall_time"),
                                           ref.drop(columns="wall_time"))  # fmt: skip
             busy = float(df["wall_time"].sum())
-            over = (workers * t - busy) / n
-            rates[f"{workers}w"] = n / t
+            idle = (workers * t - busy) / n
             print(f"{workers} worker(s) : {t:8.1f} s  {n / t:7.2f} pt/s  speed-up "
                   f"{t_ser / t:4.2f}  efficiency {t_ser / t / workers:5.1%}  "
-                  f"overhead/pt {1e3 * over:5.2f} ms  (cluster start {start:.1f} s, "
-                  f"mean point {1e3 * busy / n:.1f} ms)")  # fmt: skip
+                  f"worker idle/pt {1e3 * idle:5.2f} ms  extra CPU/pt {1e3 * extra:5.2f} ms  "
+                  f"(cluster start {start:.1f} s, mean point {1e3 * busy / n:.1f} ms wall)",
+                  flush=True)  # fmt: skip
             if workers == 2:
                 nn = max(n, 2000)
-                t_noop, _ = timed(lambda c=c, nn=nn: foc.sweep(noop, {"i": list(range(nn))},
-                                                        scheduler=c, progress=False))  # fmt: skip
+                c0 = cluster_cpu(c)
+                noop_grid = {"i": list(range(nn))}
+                t_noop, _ = timed(
+                    lambda c=c, g=noop_grid: foc.sweep(noop, g, scheduler=c, progress=False)
+                )
+                cpu_noop = cluster_cpu(c) - c0
                 print(f"no-op points on 2 workers: {nn} in {t_noop:.2f} s = "
-                      f"{1e3 * t_noop / nn:.2f} ms/pt")  # fmt: skip
+                      f"{1e3 * t_noop / nn:.2f} ms/pt wall, {1e3 * cpu_noop / nn:.2f} ms/pt CPU",
+                      flush=True)  # fmt: skip
+    cpu0 = time.process_time()
     t_noop_s, _ = timed(lambda: foc.sweep(noop, {"i": list(range(20000))}, progress=False))
-    print(f"no-op points serial: 20000 in {t_noop_s:.2f} s = {1e6 * t_noop_s / 20000:.0f} us/pt")
+    cpu_noop_s = time.process_time() - cpu0
+    print(f"no-op points serial: 20000 in {t_noop_s:.2f} s = {1e6 * t_noop_s / 20000:.0f} us/pt "
+          f"wall, {1e6 * cpu_noop_s / 20000:.0f} us/pt CPU", flush=True)  # fmt: skip
+    with open("/proc/loadavg") as fh:
+        print(f"load average at the end: {fh.read().split()[:3]}", flush=True)
 
 
 if __name__ == "__main__":
