@@ -39,6 +39,7 @@ from .._typing import ComplexArray, FloatArray
 
 __all__ = [
     "OpcSettings",
+    "expansion_coeffs",
     "opc_eval",
 ]
 
@@ -224,28 +225,36 @@ def _series_pow(p: FloatArray, a: float, n: int) -> FloatArray:
     return q
 
 
+def expansion_coeffs(alpha: float, beta: float, gamma: float, n: int) -> FloatArray:
+    """Taylor coefficients g_0..g_{n-1} of G(x) = (1 + x)^(alpha gamma - beta) H(x)^(-gamma).
+
+    H(x) = ((1 + x)^alpha - 1) / (alpha x). With s = s*(1 + x) near a root s* of
+    s^alpha = lam, ``s^(alpha gamma - beta) (s^alpha - lam)^(-gamma) = alpha^(-gamma)
+    s*^(-beta) x^(-gamma) G(x)``: the g_n give the residues of the poles of order
+    gamma (integer gamma) and the expansion at the branch points (any gamma).
+    """
+    c = alpha * gamma - beta
+    # H(x) coefficients binom(alpha, j+1) / alpha, j = 0..n-1
+    hser = np.ones(max(n, 1))
+    for i in range(1, n):
+        hser[i] = hser[i - 1] * (alpha - i) / (i + 1)
+    hinv = _series_pow(hser, -float(gamma), n)
+    bin_c = np.ones(n)
+    for i in range(1, n):
+        bin_c[i] = bin_c[i - 1] * (c - i + 1) / i
+    return np.asarray(np.convolve(bin_c, hinv)[:n], dtype=np.float64)
+
+
 def _residue_poly(alpha: float, beta: float, m: int) -> FloatArray:
     """Coefficients d_n (n = 0..m-1) of the residue polynomial for a pole of order m.
 
     Res_{s=s*} e^s s^(alpha m - beta) (s^alpha - lam)^(-m)
         = e^{s*} s*^(1 - beta) alpha^(-m) sum_{n<m} g_n s*^(m-1-n) / (m-1-n)!,
-    with G(x) = (1 + x)^(alpha m - beta) H(x)^(-m), H(x) = ((1+x)^alpha - 1)/(alpha x).
+    with g_n from :func:`expansion_coeffs`.
     Returned as the coefficients of the polynomial in s* (highest power first).
     """
-    c = alpha * m - beta
-    j = np.arange(m + 1)
-    # binom(alpha, j+1) / alpha, j = 0..m
-    bin_a = np.ones(m + 1)
-    for i in range(1, m + 1):
-        bin_a[i] = bin_a[i - 1] * (alpha - i) / (i + 1)
-    hser = bin_a  # H(x) coefficients
-    hinv = _series_pow(hser, -float(m), m)
-    bin_c = np.ones(m)
-    for i in range(1, m):
-        bin_c[i] = bin_c[i - 1] * (c - i + 1) / i
-    g = np.convolve(bin_c, hinv)[:m]
+    g = expansion_coeffs(alpha, beta, float(m), m)
     fact = np.array([math.factorial(int(m - 1 - n)) for n in range(m)], dtype=np.float64)
-    del j
     return g / fact  # coefficient of s*^(m-1-n) for n = 0..m-1 (highest power first)
 
 

@@ -21,6 +21,7 @@ import numpy as np
 from .._errors import AccuracyWarning, NumericalError
 from .._typing import ArrayLike, ComplexArray, FloatArray
 from .._validation import check_int, check_real
+from ._ml_asym import asym_applies, asym_eval
 from ._ml_opc import OpcSettings, opc_eval
 from ._ml_series import series_coefficients, series_eval
 
@@ -76,8 +77,20 @@ def _prabhakar(
         return out
     zz = z[todo]
     if alpha == 1.0 and beta == 1.0 and gamma == 1.0:
-        out[todo] = np.exp(zz)
+        with np.errstate(over="ignore", invalid="ignore"):
+            out[todo] = np.exp(zz)
         return out
+    # huge |z|: asymptotic expansions, evaluated in logarithms (no overflow)
+    huge = asym_applies(zz, alpha)
+    if huge.any():
+        hidx = np.nonzero(huge)[0]
+        val_h, ok_h = asym_eval(zz[hidx], alpha, beta, gamma)
+        out[todo[hidx[ok_h]]] = val_h[ok_h]
+        keep = np.ones(zz.shape, dtype=bool)
+        keep[hidx[ok_h]] = False
+        todo, zz = todo[keep], zz[keep]
+        if todo.size == 0:
+            return out
     # power series where it is both convergent enough and free of cancellation
     radius = _series_radius(alpha)
     small = np.abs(zz) <= radius
@@ -156,7 +169,9 @@ def mittag_leffler(
         Values with the shape of ``z``; real (float64) when ``z`` is real (the
         function has real Taylor coefficients), complex otherwise. NaN in ``z``
         gives NaN at that position only; values beyond the double range are
-        ``inf``.
+        ``inf`` (complex ``z``: the components that overflow are +-inf with
+        the signs of the computed phase), and values below it are the
+        correctly rounded subnormal or 0 -- never an overflow warning.
 
     Raises
     ------
@@ -189,6 +204,19 @@ def mittag_leffler(
     nodes per point, one matrix-vector product per group). Closed form
     ``exp(z)`` for alpha = beta = gamma = 1.
 
+    Huge arguments, ``|z|^(1/alpha) >= 1e3`` (up to the largest double):
+    the asymptotic expansion ``sum_j X_j(z) + A(z)`` (Watson's lemma on the
+    Laplace transform at its singularities; for gamma = 1 the classical
+    expansion of Podlubny, Thms. 1.3-1.4), with the algebraic tail ``A(z) =
+    (-z)^(-gamma) sum_k (gamma)_k / k! z^(-k) / Gamma(beta - alpha (gamma +
+    k))`` (for gamma = 1: ``-sum_k z^(-k) / Gamma(beta - alpha k)``) and the
+    exponential terms ``X_j ~ alpha^(-gamma) e^(s_j) s_j^(gamma - beta) /
+    Gamma(gamma)`` (residues for integer gamma, a short series in 1/s_j
+    otherwise), combined without intermediate overflow. The tail is
+    accurate to a few ulps; where an exponential term dominates, the error
+    is the function's own conditioning, about ``|s_j| eps`` relative (the
+    phase of e^(s_j)).
+
     Tested accuracy against mpmath at 40 digits, ``|error| <= 1e-13 |E| +
     1e-15``, for alpha in [0.1, 2.5], beta in {alpha, 0.5, 1, 2}, gamma in
     {0.5, 1, 2, 3}, real z in [-60, 10] and complex |z| <= 50 on all rays;
@@ -201,7 +229,8 @@ def mittag_leffler(
     docs/errata.md E13.3-5 (the series fails in double precision,
     so it is not used for large |z|). R. Garrappa, "Numerical evaluation of
     two and three parameter Mittag-Leffler functions", SIAM J. Numer. Anal.
-    53 (2015) 1350-1369.
+    53 (2015) 1350-1369. I. Podlubny, Fractional Differential Equations,
+    Academic Press (1999), §1.2.7 (asymptotic expansions).
 
     Examples
     --------
@@ -279,5 +308,7 @@ def mittag_leffler_deriv(
     flat = zc.reshape(-1)
     vals = _prabhakar(flat, a, a * kk + b, float(kk + 1), real)
     if kk:
-        vals = vals * float(math.factorial(kk))
+        fact = float(math.factorial(kk))
+        vals.real *= fact  # part by part: a complex product turns inf + 0j into inf + nan j
+        vals.imag *= fact
     return _finish(vals, zc.shape, scalar, real)  # type: ignore[no-any-return]
