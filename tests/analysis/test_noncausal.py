@@ -72,3 +72,16 @@ def test_margins_of_improper_loop_without_delay() -> None:
 def test_stability_of_improper_model_notes_it() -> None:
     rep = foc.stability("(s+1)/(s^0.5+2)")
     assert rep.stable and "improper" in rep.message
+
+
+@pytest.mark.parametrize("text", NONCAUSAL[:2])
+def test_other_model_analyses_reject_noncausal_models(text: str) -> None:
+    """Root locus, rational approximation, reduction and time responses say so too."""
+    with pytest.raises(ValueError, match="non-causal"):
+        foc.root_locus(text)
+    with pytest.raises(ValueError, match=r"cannot approximate: .* non-causal"):
+        foc.approximate(text)
+    with pytest.raises(ValueError, match=r"cannot reduce: .* non-causal"):
+        foc.reduce_h2(text, 0, 1)
+    with pytest.raises(ValueError, match="causal"):
+        foc.step_response(text)

@@ -24,6 +24,7 @@ import numpy.typing as npt
 from .._errors import NumericalError
 from .._typing import ArrayLike, ComplexArray, FloatArray
 from .._validation import as_float_array
+from ..lti._causality import noncausal_reason
 from ..lti.fpoly import ORDER_TOL
 from .frequency import _siso_fotf
 
@@ -147,8 +148,8 @@ def root_locus(sys: Any, gains: ArrayLike | None = None) -> RootLocusData:
     TypeError
         If ``sys`` is not a supported type.
     ValueError
-        If L has a delay or loop delays, is improper, or ``gains`` is
-        invalid.
+        If L is non-causal, has a delay or loop delays, is improper, or
+        ``gains`` is invalid.
     focontrol.NumericalError
         If the orders are not commensurate or the lambda-degree exceeds
         ``MAX_LAMBDA_DEGREE``.
@@ -175,6 +176,9 @@ def root_locus(sys: Any, gains: ArrayLike | None = None) -> RootLocusData:
     (False, True)
     """
     g = _siso_fotf(sys).simplify()
+    reason = noncausal_reason(g)
+    if reason is not None:
+        raise ValueError(f"no root locus: {reason}")
     if g.delay or g.has_loop_delay():
         raise ValueError(
             f"sys must be delay-free for a root locus, got {g!r}; the closed loop with a "

@@ -88,7 +88,8 @@ def approximate(
         If ``sys`` is not an FOTF or string.
     ValueError
         If the method is unknown, ``wb >= wh``, ``N < 1`` or
-        ``pade_order < 1``.
+        ``pade_order < 1``, or ``sys`` is non-causal (a net factor
+        exp(+T s), whose rational approximation would be unstable).
 
     Notes
     -----
@@ -119,9 +120,13 @@ def approximate(
     >>> round(float(H.dcgain()), 6)
     1.0
     """
+    from ..lti._causality import noncausal_reason
     from ..lti._coerce import as_fotf
 
     sys = as_fotf(sys, "sys")
+    reason = noncausal_reason(sys)
+    if reason is not None:
+        raise ValueError(f"cannot approximate: {reason}")
     name = check_option("method", method, _METHODS)
     lo, hi = check_band(wb, wh)
     n_approx = check_int("N", N, ge=1)

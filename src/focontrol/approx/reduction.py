@@ -128,7 +128,8 @@ def reduce_h2(
     ValueError
         If nb < 0, na < 1, nb >= na, the criterion is unknown, the range is
         invalid, or the criterion is infinite for this model (G not
-        strictly proper enough, or an infinite DC gain).
+        strictly proper enough, or an infinite DC gain), or ``sys`` is
+        non-causal (a net factor exp(+T s)).
 
     Notes
     -----
@@ -181,6 +182,11 @@ def reduce_h2(
 
     if not isinstance(sys, FOTF):
         sys = as_fotf(sys, "sys")
+    from ..lti._causality import noncausal_reason
+
+    reason = noncausal_reason(sys)
+    if reason is not None:
+        raise ValueError(f"cannot reduce: {reason}")
     n_b = check_int("nb", nb, ge=0)
     n_a = check_int("na", na, ge=1)
     if not n_b < n_a:
