@@ -85,7 +85,14 @@ def _pole_scales(g: FOTF) -> Scales | None:
 
 
 def _frequency_scales(g: FOTF) -> Scales:
-    """Scales read off |G(j w)| on a log grid (any model, O(grid))."""
+    """Scales read off |G(j w)| on a log grid (any model, O(grid)).
+
+    fast: 1/w above which |G| stays 3 dB below its peak (a low-pass
+    model), else above which its log-log slope stays within 0.05 of the
+    high-frequency one; slow: 10/w below which the slope is that of the
+    low-frequency asymptote, and 7/sigma for a resonance of half-power
+    half-width sigma that rises 2x (6 dB) above its surroundings.
+    """
     w = np.logspace(-5.0, 5.0, 1001)
     with np.errstate(all="ignore"):
         mag = np.abs(np.asarray(g(1j * w), dtype=complex))
@@ -94,17 +101,20 @@ def _frequency_scales(g: FOTF) -> Scales:
         return _FALLBACK
     w, lm = w[ok], np.log(mag[ok])
     slope = np.gradient(lm, np.log(w))
-    active = np.flatnonzero(np.abs(slope - slope[0]) > 0.05) if slope.size else np.array([])
-    active2 = np.flatnonzero(np.abs(slope - slope[-1]) > 0.05)
-    if active.size == 0 or active2.size == 0:
+    lo_active = np.flatnonzero(np.abs(slope - slope[0]) > 0.05)
+    hi_active = np.flatnonzero(np.abs(slope - slope[-1]) > 0.05)
+    if lo_active.size == 0 or hi_active.size == 0:
         return _FALLBACK  # a pure power of s over the whole band
-    w_lo, w_hi = float(w[active[0]]), float(w[active2[-1]])
-    slow, fast, omega = 10.0 / w_lo, 1.0 / w_hi, 0.0
-    # resonance peaks: local maxima of |G| well above their surroundings
+    top = float(np.max(lm))
+    above = np.flatnonzero(lm >= top - 0.5 * math.log(2.0))
+    # low-pass: the -3 dB band ends inside the grid; else where the slope settles
+    low_pass = above[-1] < lm.size - 1
+    w_hi = float(w[above[-1]]) if low_pass else float(w[hi_active[-1]])
+    slow, fast, omega = 10.0 / float(w[lo_active[0]]), 1.0 / w_hi, 0.0
     peaks = np.flatnonzero((lm[1:-1] > lm[:-2]) & (lm[1:-1] >= lm[2:])) + 1
     for i in peaks:
         prominence = lm[i] - max(float(np.min(lm[: i + 1])), float(np.min(lm[i:])))
-        if prominence < math.log(1.5):
+        if prominence < math.log(2.0) or lm[i] < top - math.log(10.0):
             continue
         half = lm[i] - 0.5 * math.log(2.0)
         lo = i
