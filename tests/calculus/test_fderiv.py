@@ -362,6 +362,19 @@ def test_fderiv_rejects_alpha() -> None:
         fderiv([1.0, 2.0], 0.1, "0.5")  # type: ignore[arg-type]
 
 
+def test_fderiv_rejects_huge_alpha() -> None:
+    """Issue 10 item 5: alpha = 1e6 raised a raw OverflowError (34, 'Numerical result ...')."""
+    t = np.linspace(0.0, 1.0, 11)
+    for bad in (1e6, -1e6, 50.5, -1e3):
+        with pytest.raises(ValueError, match=r"alpha must satisfy \|alpha\| <= 50, got"):
+            fderiv(t**2, t[1], bad)
+    with pytest.raises(ValueError, match=r"alpha = 40 with h = 1e-08: the step factor"):
+        fderiv(t**2, 1e-8, 40.0)
+    # the largest accepted orders give finite values
+    for a in (50.0, -50.0):
+        assert np.all(np.isfinite(fderiv(t**2, t[1], a, order=2)))
+
+
 def test_fderiv_rejects_h() -> None:
     for bad in (0.0, -0.1):
         with pytest.raises(ValueError, match="h must be > 0"):

@@ -33,6 +33,10 @@ _STARTING = ("lubich", "none")
 _MAX_ORDER = 6
 #: Condition number of the starting system above which AccuracyWarning is raised.
 _COND_WARN = 1e8
+#: Largest |alpha|: beyond it the weights (about 2^|alpha|) cancel or overflow.
+_MAX_ALPHA = 50.0
+#: Largest |log10(h**-alpha)| (the step factor must stay a normal double).
+_MAX_LOG10_SCALE = 300.0
 
 
 def fderiv(
@@ -58,7 +62,8 @@ def fderiv(
         Step, h > 0.
     alpha : float
         Order: alpha > 0 a derivative, alpha < 0 the integral of order
-        -alpha, alpha = 0 returns a copy of y. Any finite real value.
+        -alpha, alpha = 0 returns a copy of y. Finite, ``|alpha| <= 50``,
+        and ``|alpha log10(h)| <= 300`` so that h**-alpha is a double.
     kind : {"rl", "caputo", "l1"}, default "rl"
         ``"rl"``: Riemann–Liouville (= Grünwald–Letnikov) operator with lower
         terminal 0. ``"caputo"``: Caputo derivative, computed as the RL
@@ -114,7 +119,8 @@ def fderiv(
         If y is not numeric, or h, alpha, memory, order, kind, starting,
         exponents or y0 has the wrong type.
     ValueError
-        If alpha, h or memory is not finite, h <= 0, memory < h, order is
+        If alpha, h or memory is not finite, ``|alpha| > 50`` or h**-alpha is
+        outside the double range, h <= 0, memory < h, order is
         outside 1..6, kind or starting is unknown, y is 0-D or contains
         non-finite values, kind="l1" with alpha outside (0, 1) or order != 1,
         exponents are not > 0 or not distinct, or y0 has the wrong shape or is
@@ -175,6 +181,7 @@ def fderiv(
     """
     a = check_real("alpha", alpha)
     step = check_real("h", h, gt=0.0)
+    _check_order_range(a, step)
     knd = check_option("kind", kind, _KINDS)
     p = check_int("order", order, ge=1, le=_MAX_ORDER)
     st = check_option("starting", starting, _STARTING)
@@ -211,6 +218,22 @@ def fderiv(
         z = arr - poly
     res: FloatArray | ComplexArray = _lubich(z, step, a, p, mem, exps, use_start=st == "lubich")
     return res
+
+
+def _check_order_range(a: float, h: float) -> None:
+    """Reject orders whose weights or step factor h**-alpha leave the double range."""
+    if abs(a) > _MAX_ALPHA:
+        raise ValueError(
+            f"alpha must satisfy |alpha| <= {_MAX_ALPHA:g}, got {a:g}: the weights of an "
+            "order-alpha formula grow like 2^|alpha| (alternating in sign for derivatives), "
+            "so larger orders cancel to round-off or overflow"
+        )
+    log10_scale = -a * math.log10(h)
+    if abs(log10_scale) > _MAX_LOG10_SCALE:
+        raise ValueError(
+            f"alpha = {a:g} with h = {h:g}: the step factor h**-alpha = 10^{log10_scale:.0f} "
+            f"is outside the double range; |alpha * log10(h)| must be <= {_MAX_LOG10_SCALE:g}"
+        )
 
 
 def _check_memory(memory: Any, h: float) -> int | None:
