@@ -111,3 +111,14 @@ def test_band_bad_input() -> None:
         plain.relative_error([1.0])
     with pytest.raises(ValueError, match="rtol must be"):
         plain.accurate_band(1.5)
+
+
+def test_issue_repro_integrator_84_percent_at_0p1() -> None:
+    # the default I^0.5 by tustin-cfe at T = 0.01: 84 % error at 0.1 rad/s, silent before
+    f = discretize(-0.5, 0.01, method="tustin-cfe")
+    assert f.relative_error([0.1])[0] == pytest.approx(_independent_error(f, -0.5, 0.1), rel=1e-9)
+    assert f.relative_error([0.1])[0] == pytest.approx(0.840, abs=1e-3)
+    lo, hi = f.valid_band  # type: ignore[misc]
+    assert lo == pytest.approx(7.86, abs=0.01) and hi == pytest.approx(148.1, abs=0.1)
+    with pytest.warns(foc.AccuracyWarning, match=r"relative error 0\.84 at 0\.1 rad/s"):
+        discretize(-0.5, 0.01, method="tustin-cfe", band=(0.1, 100.0))
