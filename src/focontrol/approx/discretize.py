@@ -191,8 +191,9 @@ def discretize(
     DiscreteFilter
         Causal filter with sampling period dt; its ``target`` is alpha or
         the FOTF, and ``valid_band`` the measured band where it is accurate
-        (for example (7.34, 141.9) rad/s for "tustin-cfe", N = 5, at
-        dt = 0.01 and rtol = 0.1).
+        (for "tustin-cfe", N = 5, dt = 0.01, rtol = 0.1: (7.34, 141.9)
+        rad/s for alpha = 0.5 and (7.86, 148.1) rad/s for alpha = -0.5,
+        whose error at 0.1 rad/s is 84 %).
 
     Raises
     ------
