@@ -7,9 +7,10 @@ handled in its Volterra form
 
 with the Taylor polynomial T_i(t) = sum_{k < ceil(alpha_i)} y0[i, k] (t - t0)^k / k!
 (spec ch01-03 §1.11: Caputo initial conditions through the Taylor term).
-This module holds the validated problem (:class:`_Problem`), the method base
-class, the raw outcome of a run and the Newton solver of the implicit steps
-``y = R + gamma * f(t, y)``.
+This module holds the validated problem (:class:`_Problem`: grid, Taylor
+term, the right-hand side and Jacobian wrapped for the float and array
+stepping paths), the method base classes and the raw outcome of a run; the
+loops themselves are in :mod:`focontrol.fode._stepper`.
 """
 
 from __future__ import annotations

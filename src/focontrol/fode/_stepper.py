@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from itertools import repeat
 from operator import add, mul, sub
 from typing import Any
 
@@ -163,9 +164,8 @@ def _pece_lists(
     # the per-component work goes through map() (C loops, no Python frames)
     n, size = prob.n, prob.size
     f = prob.list_rhs()
-    fun, array, ndarray, f64, value = prob._fun, np.array, np.ndarray, np.dtype(np.float64), (
-        prob.list_value
-    )
+    fun, value = prob._fun, prob.list_value
+    array, ndarray, f64 = np.array, np.ndarray, np.dtype(np.float64)
     shape = (n,)
     fsum, fmap, fadd, fmul, lappend = sum, map, add, mul, list.append
     muls = [mul] * n
@@ -389,7 +389,7 @@ class _ListNewton:
         self, t: float, rhs: list[float], y: list[float], fy: list[float]
     ) -> tuple[list[float], list[float]]:
         """Return (y, f(t, y)) solving the step equation; ``fy = f(t, y_guess)``."""
-        g, cols = self.gamma, range(self.prob.n)
+        g, muls = self.gamma, [mul] * self.prob.n
         for attempt in range(2):
             fresh = False
             if self.inv is None or attempt == 1:
@@ -399,9 +399,9 @@ class _ListNewton:
             assert inv is not None
             prev = math.inf
             for _ in range(self.max_iter):
-                res = [y[c] - rhs[c] - g[c] * fy[c] for c in cols]
-                dy = [sum(map(mul, row, res)) for row in inv]
-                y = [y[c] - dy[c] for c in cols]
+                res = list(map(sub, map(sub, y, rhs), map(mul, g, fy)))
+                dy = list(map(sum, map(map, muls, inv, repeat(res))))
+                y = list(map(sub, y, dy))
                 fy = self.f(t, y)
                 size = max(map(abs, dy))
                 scale = self.tol * (1.0 + max(map(abs, y)))
@@ -558,7 +558,6 @@ def _implicit_lists(
     gamma: FloatArray, tol: float, max_iter: int, store_y: bool,
 ) -> _Outcome:
     n, size = prob.n, prob.size
-    cols = range(n)
     f = prob.list_rhs()
     y = np.empty((size, n))
     y0 = prob.y0_cols().tolist()
@@ -569,39 +568,36 @@ def _implicit_lists(
     except _StepFailure as exc:
         return _failed(prob, y, 0, exc)
     (off,) = offsets(np.array(f_prev))
-    near = [kk[0] for kk in memory.near_lists()]
+    (kern,) = _by_step(memory)
     sv = scale.tolist()
     g = gamma.tolist()
     newton = _ListNewton(prob, f, g, tol, max_iter)
     far, signal = memory.far, memory.signal
+    fsum, fmap, fadd, fmul, lappend = sum, map, add, mul, list.append
+    muls = [mul] * n
     first = y0 if store_y else f_prev
     for a in range(0, size, _BLOCK):
         b = min(a + _BLOCK, size)
         tl = t_all[a:b].tolist()
-        fl = far[a:b, 0].T.tolist()
-        ol = off[a:b].T.tolist()
-        cur: list[list[float]] = [[] for _ in cols]
+        fl = far[a:b, 0].tolist()  # [d][c]
+        ol = off[a:b].tolist()  # [d][c]
+        cur: list[list[float]] = [[] for _ in range(n)]
         rows: list[list[float]] = []
         d0 = 0
         if a == 0:
-            for c in cols:
-                cur[c].append(first[c])
+            any(fmap(lappend, cur, first))
             rows.append(y0)
             d0 = 1
         d = d0
         try:
             for d in range(d0, b - a):
                 tn = tl[d]
-                rhs = [
-                    ol[c][d] + sv[c] * (fl[c][d] + sum(map(mul, near[c][d], cur[c])))
-                    for c in cols
-                ]
-                guess = [rhs[c] + g[c] * f_prev[c] for c in cols]
+                near_d = fmap(fsum, fmap(fmap, muls, kern[d], cur))
+                rhs = list(fmap(fadd, ol[d], fmap(fmul, sv, fmap(fadd, fl[d], near_d))))
+                guess = list(fmap(fadd, rhs, fmap(fmul, g, f_prev)))
                 yn, f_prev = newton.solve(tn, rhs, guess, f(tn, guess))
                 rows.append(yn)
-                stored = yn if store_y else f_prev
-                for c in cols:
-                    cur[c].append(stored[c])
+                any(fmap(lappend, cur, yn if store_y else f_prev))  # cur[c].append(...)
         except _StepFailure as exc:
             y[a : a + len(rows)] = rows
             return _failed(prob, y, a + d, exc)
