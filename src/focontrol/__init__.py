@@ -114,6 +114,7 @@ _LAZY: dict[str, tuple[str, ...]] = {
     "lti": (
         "FOSS",
         "FOTF",
+        "FOTFMatrix",
         "CommensurateForm",
         "FPoly",
         "ctrb",
@@ -199,6 +200,7 @@ if TYPE_CHECKING:
         FOSS,
         FOTF,
         CommensurateForm,
+        FOTFMatrix,
         FPoly,
         ctrb,
         feedback,

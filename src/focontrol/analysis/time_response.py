@@ -125,6 +125,14 @@ def _plant(sys: Any) -> _Plant:
         g = sys.to_fotf()
         tfs = [[g]] if isinstance(g, FOTF) else [list(r) for r in g]
         return _Plant(tfs, sys, "FOSS")
+    from ..lti.fotf_matrix import FOTFMatrix
+
+    if isinstance(sys, FOTFMatrix):
+        for row in sys.tfs:
+            for g in row:
+                if not g.is_causal():
+                    raise ValueError(f"sys must be causal (no exp(+T s) factor), got {g!r}")
+        return _Plant(sys.tfs, None, sys.name)
     if isinstance(sys, (int, float)) and not isinstance(sys, bool):
         return _Plant([[FOTF(float(sys))]], None, repr(float(sys)))
     if isinstance(sys, (control.TransferFunction, control.StateSpace)):

@@ -18,6 +18,7 @@ from .commensurate import (
 )
 from .foss import FOSS, ctrb, is_controllable, is_observable, obsv, realize
 from .fotf import FOTF, fotf
+from .fotf_matrix import FOTFMatrix, append, mimo_interconnect, mimo_parallel, mimo_series
 from .fpoly import ORDER_TOL, FPoly
 from .interconnect import feedback, parallel, series
 from .parser import parse_fotf
@@ -28,7 +29,9 @@ __all__ = [
     "MAX_LAMBDA_DEGREE",
     "ORDER_TOL",
     "CommensurateForm",
+    "FOTFMatrix",
     "FPoly",
+    "append",
     "commensurate_base",
     "ctrb",
     "feedback",
@@ -36,6 +39,9 @@ __all__ = [
     "is_controllable",
     "is_observable",
     "lambda_polynomial",
+    "mimo_interconnect",
+    "mimo_parallel",
+    "mimo_series",
     "obsv",
     "parallel",
     "parse_fotf",
