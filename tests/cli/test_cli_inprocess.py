@@ -12,10 +12,12 @@ from __future__ import annotations
 import argparse
 import inspect
 import json
+import re
 import shlex
 import sys
 import types
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -68,6 +70,18 @@ def test_help_examples_parse() -> None:
             continue
         args = parser.parse_args(argv)  # SystemExit(2) here would fail the test
         assert callable(args.func), argv
+
+
+@pytest.mark.parametrize("doc", ["README.md", "docs/guide/command_line.md"])
+def test_documented_command_lines_parse(doc: str) -> None:
+    root = Path(__file__).resolve().parents[2]
+    blocks = re.findall(r"```sh\n(.*?)```", (root / doc).read_text(encoding="utf-8"), re.S)
+    lines = [ln for b in blocks for ln in b.replace("\\\n", " ").splitlines()]
+    argvs = [shlex.split(ln, comments=True)[1:] for ln in lines if ln.startswith("focontrol ")]
+    assert len(argvs) >= 5
+    parser = build_parser()
+    for argv in argvs:
+        assert callable(parser.parse_args(argv).func), argv
 
 
 # one command line per tuning method giving every option, and the call it must make

@@ -17,6 +17,7 @@ import numpy as np
 
 from ._args import add_command, positive_float, positive_int
 from ._io import CLIError, emit, load_model, model_json
+from ._progress import Progress
 
 __all__ = ["add_discretize_options", "add_parser", "discretize_args", "filter_json"]
 
@@ -157,7 +158,13 @@ def filter_json(filt: Any) -> dict[str, Any]:
         "b": np.asarray(filt.b),
         "a": np.asarray(filt.a),
         "stable": bool(filt.is_stable()),
+        "max_pole_modulus": _max_pole(filt),
     }
+
+
+def _max_pole(filt: Any) -> float:
+    p = np.asarray(filt.poles())
+    return float(np.max(np.abs(p))) if p.size else 0.0
 
 
 def _coefs(name: str, c: Any) -> str:
@@ -171,7 +178,8 @@ def _run_approx(args: argparse.Namespace) -> int:
     wb, wh = args.band
     if not wb < wh:
         raise CLIError(f"--band must be WB < WH, got {wb:g} {wh:g}")
-    tf = approximate(model, args.method, wb, wh, args.order, pade_order=args.pade_order)
+    with Progress(args, total=None, desc="approx", delay=0.5) as bar, bar.busy():
+        tf = approximate(model, args.method, wb, wh, args.order, pade_order=args.pade_order)
     num, den = np.asarray(tf.num[0][0]), np.asarray(tf.den[0][0])
     if args.json:
         emit(
@@ -195,12 +203,13 @@ def _run_approx(args: argparse.Namespace) -> int:
 
 def _run_discretize(args: argparse.Namespace) -> int:
     model = load_model(args.model)
-    filt = discretize_args(model, args)
+    with Progress(args, total=None, desc="discretize", delay=0.5) as bar, bar.busy():
+        filt = discretize_args(model, args)
     if args.json:
         emit({"command": "discretize", "model": model_json(model), **filter_json(filt)})
     else:
         print(repr(filt))
         print(_coefs("b", filt.b))
         print(_coefs("a", filt.a))
-        print(f"stable: {filt.is_stable()}")
+        print(f"stable: {filt.is_stable()} (largest pole modulus {_max_pole(filt):.10g})")
     return 0

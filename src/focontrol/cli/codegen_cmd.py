@@ -13,6 +13,7 @@ from typing import Any
 
 from ._args import add_command
 from ._io import CLIError, emit, load_model, model_json
+from ._progress import Progress
 from .approx_cmd import add_discretize_options, discretize_args, filter_json
 
 __all__ = ["add_parser", "run"]
@@ -48,8 +49,9 @@ def run(args: argparse.Namespace) -> int:
     from ..codegen import to_c
 
     model = load_model(args.model)
-    filt = discretize_args(model, args)
-    code = to_c(filt, args.name, dtype=args.dtype)
+    with Progress(args, total=None, desc="codegen", delay=0.5) as bar, bar.busy():
+        filt = discretize_args(model, args)
+        code = to_c(filt, args.name, dtype=args.dtype)
     out = Path(args.out)
     try:
         out.mkdir(parents=True, exist_ok=True)

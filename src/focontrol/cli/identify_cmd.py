@@ -19,6 +19,7 @@ import numpy as np
 
 from ._args import add_command, number, positive_int
 from ._io import CLIError, emit, format_mapping, jsonable, model_json
+from ._progress import Progress
 
 __all__ = ["add_parser", "read_columns", "run"]
 
@@ -138,11 +139,14 @@ def run(args: argparse.Namespace) -> int:
         if missing:
             raise CLIError(f"time data need the columns t,u,y; missing {sorted(missing)}")
         kw = {} if args.structure is None else {"structure": args.structure}
-        res = fn(cols["t"], cols["u"], cols["y"], **kw)
+        with Progress(args, total=None, desc="identify", delay=0.5) as bar, bar.busy():
+            res = fn(cols["t"], cols["u"], cols["y"], **kw)
     else:
         w, H = _frequency_data(cols)
         opts = {"q": args.q, "n": args.n, "m": args.m, "method": args.method}
-        res = fn(w, H, **{k: v for k, v in opts.items() if v is not None})
+        kw = {k: v for k, v in opts.items() if v is not None}
+        with Progress(args, total=None, desc="identify", delay=0.5) as bar, bar.busy():
+            res = fn(w, H, **kw)
     if args.save:
         try:
             Path(args.save).write_text(json.dumps(jsonable(res.model.to_dict()), indent=1))
