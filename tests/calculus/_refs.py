@@ -14,7 +14,14 @@ from functools import cache
 
 import mpmath as mp
 
-__all__ = ["mittag_leffler_mp", "ref_exp", "ref_power", "ref_sin", "ref_sqrt_exp"]
+__all__ = [
+    "mittag_leffler_mp",
+    "ref_exp",
+    "ref_power",
+    "ref_power_exp",
+    "ref_sin",
+    "ref_sqrt_exp",
+]
 
 _DPS = 40
 
@@ -60,18 +67,23 @@ def ref_power(nu: float, alpha: float, t: float, kind: str = "rl") -> float:
 
 
 @cache
-def ref_sqrt_exp(alpha: float, t: float) -> float:
-    """RL D^alpha (t^0.5 e^t) = sum_k Gamma(k+1.5)/(k! Gamma(k+1.5-alpha)) t^(k+0.5-alpha)."""
+def ref_power_exp(nu: float, alpha: float, t: float) -> float:
+    """RL D^alpha (t^nu e^t) = sum_k Gamma(k+nu+1)/(k! Gamma(k+nu+1-alpha)) t^(k+nu-alpha)."""
     with mp.workdps(_DPS):
         tt = mp.mpf(t)
         return float(
             mp.nsum(
                 lambda k: (
-                    mp.gamma(k + 1.5)
+                    mp.gamma(k + nu + 1)
                     * mp.rgamma(k + 1)
-                    * mp.rgamma(k + 1.5 - alpha)
-                    * tt ** (k + 0.5 - alpha)
+                    * mp.rgamma(k + nu + 1 - alpha)
+                    * tt ** (k + nu - alpha)
                 ),
                 [0, mp.inf],
             )
         )
+
+
+def ref_sqrt_exp(alpha: float, t: float) -> float:
+    """RL D^alpha (t^0.5 e^t)."""
+    return ref_power_exp(0.5, alpha, t)

@@ -19,7 +19,7 @@ import focontrol as foc
 from focontrol import AccuracyWarning, fderiv
 
 from .._eoc import observed_order
-from ._refs import ref_exp, ref_power, ref_sin, ref_sqrt_exp
+from ._refs import ref_exp, ref_power, ref_power_exp, ref_sin, ref_sqrt_exp
 
 ALPHAS = [0.3, 0.5, 0.7, 1.5, -0.5, -1.5]
 ORDERS = [1, 2, 3, 4, 5, 6]
@@ -151,6 +151,66 @@ def test_fderiv_exponents_restore_order_for_sqrt_t_times_smooth(alpha: float, or
         hs.append(h)
         errs.append(
             max(abs(d[n] - ref_sqrt_exp(alpha, 1.0)), abs(d[n // 2] - ref_sqrt_exp(alpha, 0.5)))
+        )
+    assert observed_order(hs, errs) >= order - 0.25, errs
+
+
+@pytest.mark.parametrize("alpha", [0.5, -0.5, 1.5])
+def test_fderiv_order_one_with_exponents(alpha: float) -> None:
+    """Issue 10 item 6: order=1 with exponents raised LinAlgError (1x1 system at node 0).
+
+    The constant joins the basis (Lubich's set q <= p - 1), so t^0.5 and 1 + t^0.5 are
+    exact and t^0.5 e^t converges with order 1.
+    """
+    n = 64
+    h = 1.0 / n
+    t = np.arange(n + 1) * h
+    for y, ref in (
+        (np.sqrt(t), ref_power(0.5, alpha, 1.0) * t[1:] ** (0.5 - alpha)),
+        (
+            1.0 + np.sqrt(t),
+            (ref_power(0.5, alpha, 1.0) * t[1:] ** 0.5 + rgamma(1 - alpha)) * t[1:] ** -alpha,
+        ),
+    ):
+        d = fderiv(y, h, alpha, order=1, exponents=[0.5])
+        assert np.max(np.abs(d[1:] - ref)) < 1e-11 * max(1.0, np.max(np.abs(ref)))
+    hs, errs = [], []
+    for n in GRIDS[1]:
+        h = 1.0 / n
+        t = np.arange(n + 1) * h
+        d = fderiv(np.sqrt(t) * np.exp(t), h, alpha, order=1, exponents=[0.5])
+        hs.append(h)
+        errs.append(
+            max(abs(d[n] - ref_sqrt_exp(alpha, 1.0)), abs(d[n // 2] - ref_sqrt_exp(alpha, 0.5)))
+        )
+    assert observed_order(hs, errs) >= 0.75, errs
+
+
+@pytest.mark.parametrize("order", [1, 2, 3])
+@pytest.mark.parametrize("alpha", [1.3, 1.5, 1.8])
+def test_fderiv_caputo_estimated_slope_uses_exponents(alpha: float, order: int) -> None:
+    """Issue 10 item 6: the default y'(0) estimate ignored exponents, so y = t^1.5 with
+    exponents=[1.5] stayed O(h^0.5) (1.3e-2 at N = 5e3, p = 1). Now t^1.5 is exact and
+    t^1.5 e^t (listing the powers that would leak into y'(0)) converges with order p."""
+    n = 1000
+    h = 1.0 / n
+    t = np.arange(n + 1) * h
+    d = fderiv(t**1.5, h, alpha, kind="caputo", order=order, exponents=[1.5])
+    ref = gamma(2.5) * rgamma(2.5 - alpha) * t[1:] ** (1.5 - alpha)
+    assert np.max(np.abs(d[1:] - ref)[n // 10 :]) < 1e-13 * n**alpha  # round-off, eps h^-alpha
+    exps = [1.5, 2.5, 3.5][:order]
+    hs, errs = [], []
+    for n in GRIDS[order]:
+        h = 1.0 / n
+        t = np.arange(n + 1) * h
+        d = fderiv(t**1.5 * np.exp(t), h, alpha, kind="caputo", order=order, exponents=exps)
+        hs.append(h)
+        # y(0) = y'(0) = 0: the Caputo derivative is the RL one
+        errs.append(
+            max(
+                abs(d[n] - ref_power_exp(1.5, alpha, 1.0)),
+                abs(d[n // 2] - ref_power_exp(1.5, alpha, 0.5)),
+            )
         )
     assert observed_order(hs, errs) >= order - 0.25, errs
 

@@ -52,9 +52,17 @@ def _power_derivative_coefficient(e: float, alpha: float) -> float:
     return float(sps.gamma(e + 1.0) * sps.rgamma(e + 1.0 - alpha))
 
 
+def n_integer(order: int, exponents: Any) -> int:
+    """Number of integer powers in the basis: 0..order-2, and the constant for
+    order 1 with exponents (every t^nu vanishes at t_0, so without the constant
+    the first sample carries no information and the system is singular; the
+    constant belongs to Lubich's exponent set {q <= p - 1} anyway)."""
+    return max(order - 1, 1 if len(exponents) else 0)
+
+
 def basis_size(order: int, exponents: Any) -> int:
-    """Number of basis functions: the integers 0..order-2 plus the exponents."""
-    return max(order - 1, 0) + len(exponents)
+    """Number of basis functions: the integer powers plus the exponents."""
+    return n_integer(order, exponents) + len(exponents)
 
 
 def starting_system(
@@ -65,7 +73,7 @@ def starting_system(
     ``weights`` are the first n Lubich weights of (alpha, order); only the first
     ``size`` basis functions are used (integers first, then ``exponents``).
     """
-    n_int = min(max(order - 1, 0), size)
+    n_int = min(n_integer(order, exponents), size)
     exps = [float(e) for e in exponents][: size - n_int]
     nodes = np.arange(size, dtype=np.float64)
     kk = np.arange(n, dtype=np.float64)

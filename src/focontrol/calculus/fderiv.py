@@ -89,7 +89,9 @@ def fderiv(
     exponents : sequence of float, optional
         Extra powers nu > 0 (distinct from each other and from 0..p-2) for
         which the starting weights make the formula exact, e.g. ``[0.5]`` for
-        y = sqrt(t) g(t). Needs ``starting="lubich"``. Keep the set small: the
+        y = sqrt(t) g(t). Needs ``starting="lubich"``. With ``order=1`` the
+        constant joins the basis (every t^nu vanishes at t_0, so it alone
+        could not be fitted to the first samples). Keep the set small: the
         starting system is a Vandermonde-like matrix whose conditioning grows
         quickly (AccuracyWarning above cond 1e8; e.g. 2e8 for p = 6 with
         four extra exponents).
@@ -98,8 +100,10 @@ def fderiv(
         with m = ceil(alpha), along the last axis (shape (k,) or y.shape[:-1]
         + (k,), k >= m; only the first m are used; a scalar when m = 1).
         Default: y^(0)(0) = y[..., 0], and for m >= 2 the derivatives are
-        estimated from the interpolating polynomial through the first
-        m - 1 + p samples (accuracy O(h^p) for the highest one).
+        estimated from the interpolant in 1, t, ..., t^(m-2+p) and the
+        powers listed in ``exponents`` through as many first samples
+        (accuracy O(h^p) for the highest one when every power below
+        m - 1 + p is listed or an integer).
 
     Returns
     -------
@@ -139,8 +143,9 @@ def fderiv(
     * ``starting="none"``: O(h^min(p, nu + 1)) where y ~ t^nu at 0, so O(h)
       when y(0) != 0 and O(h^p) only when y vanishes to order p - 1 at 0.
     * ``"caputo"`` with estimated derivatives (alpha > 1): the estimate of
-      y^(m-1)(0) is O(h^p), so the order p is kept; pass exact values in
-      ``y0`` when they are known.
+      y^(m-1)(0) is O(h^p), so the order p is kept (an unlisted power
+      t^nu, m - 1 < nu < m - 1 + p, limits it to O(h^(nu - m + 1))); pass
+      exact values in ``y0`` when they are known.
     * ``"l1"``: O(h^(2 - alpha)) for y in C^2[0, T].
     * Short memory: the truncation error of the continuous operator obeys
       Book eq. (2.40), ``|error| <= M_y L^-alpha / |Gamma(1 - alpha)|`` for
@@ -210,7 +215,7 @@ def fderiv(
         return res_l1
     z = arr
     if m_taylor > 0:
-        coef = d0 if d0 is not None else _taylor_estimate(arr, step, m_taylor, p)
+        coef = d0 if d0 is not None else _taylor_estimate(arr, step, m_taylor, p, exps)
         tt = np.arange(n, dtype=np.float64) * step
         poly = np.zeros_like(arr)
         for k in range(m_taylor - 1, -1, -1):  # Horner in t
@@ -260,7 +265,7 @@ def _check_exponents(exponents: Any, order: int) -> list[float]:
         raise ValueError(f"exponents must be 1-dimensional, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
         raise ValueError(f"exponents must be finite and > 0, got {arr.tolist()}")
-    allv = np.concatenate([np.arange(order - 1, dtype=np.float64), arr])
+    allv = np.concatenate([np.arange(max(order - 1, 1), dtype=np.float64), arr])
     diffs = np.abs(allv[:, None] - allv[None, :]) + np.eye(allv.size)
     if allv.size > 1 and np.min(diffs) < 1e-6:
         raise ValueError(
@@ -304,12 +309,21 @@ def _check_y0(y0: Any, y: Any, m: int) -> Any:
     return arr / fact
 
 
-def _taylor_estimate(y: Any, h: float, m: int, p: int) -> Any:
-    """Estimated y^(k)(0)/k!, k < m: interpolant through the first m - 1 + p samples."""
+def _taylor_estimate(y: Any, h: float, m: int, p: int, exps: list[float]) -> Any:
+    """Estimated y^(k)(0)/k!, k < m, from the first samples.
+
+    Fits 1, t, ..., t^(m-2+p) and the listed non-integer powers t^nu through
+    as many samples (a generalized Taylor expansion at 0), so that a t^nu term
+    does not leak into the integer coefficients: the highest one is O(h^p).
+    """
     n = y.shape[-1]
-    npts = max(1, min(n, m - 1 + p))
+    powers = [float(k) for k in range(m - 1 + p)]
+    powers += [e for e in exps if min(abs(e - q) for q in powers) > 1e-6]
+    npts = max(1, min(n, len(powers)))
     nodes = np.arange(npts, dtype=np.float64)
-    V = nodes[:, None] ** np.arange(npts)[None, :]  # V[i, j] = i^j
+    pw = np.asarray(powers[:npts])
+    with np.errstate(divide="ignore"):
+        V = np.where(pw[None, :] == 0.0, 1.0, nodes[:, None] ** pw[None, :])  # 0^0 = 1
     c = np.linalg.solve(V, np.moveaxis(y[..., :npts], -1, 0).reshape(npts, -1))
     c = np.moveaxis(c.reshape((npts, *y.shape[:-1])), 0, -1)
     out = np.zeros((*y.shape[:-1], m), dtype=y.dtype)
