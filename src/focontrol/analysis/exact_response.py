@@ -352,15 +352,16 @@ def ml_response(
     sing: dict[float, complex] = {}
     tp = tt[pos]
     lt = np.log(tp) if tp.size else tp
-    for r, p, k in zip(pf.residues, pf.poles, pf.powers, strict=True):
+    weight = _conjugate_weights(pf)
+    for r, p, k, wgt in zip(pf.residues, pf.poles, pf.powers, weight, strict=True):
         b = q * int(k) + m
-        if tp.size:
+        if tp.size and wgt > 0:
             z = p * np.exp(q * lt)
             if p.imag == 0.0:
                 ev = np.asarray(mittag_leffler(z.real, q, b, float(k)), dtype=complex)
             else:
                 ev = np.asarray(mittag_leffler(z, q, b, float(k)), dtype=complex)
-            y[pos] += r * np.exp((b - 1.0) * lt) * ev
+            y[pos] += wgt * r * np.exp((b - 1.0) * lt) * ev
     for n, cn in _laurent_head(pf, (1.0 - m) / q):
         e = q * n + m - 1.0  # the strictly proper part is sum c_n t^e / Gamma(e + 1)
         if abs(e) <= 1e-12:
@@ -399,6 +400,29 @@ def ml_response(
     if not np.all(np.isfinite(out[~at0])):
         raise NumericalError("the Mittag-Leffler evaluation of the response is not finite")
     return out.reshape(t.shape)
+
+
+def _conjugate_weights(pf: MLPartialFractions) -> list[float]:
+    """2 for a term whose conjugate term is present (that one gets 0), else 1.
+
+    Only the real part of the sum is kept, and r f + conj(r f) = 2 Re(r f):
+    each conjugate pair costs one Mittag-Leffler evaluation instead of two.
+    """
+    w = [1.0] * pf.residues.size
+    for i, (r, p, k) in enumerate(zip(pf.residues, pf.poles, pf.powers, strict=True)):
+        if p.imag <= 0.0 or w[i] != 1.0:
+            continue
+        for j, (r2, p2, k2) in enumerate(zip(pf.residues, pf.poles, pf.powers, strict=True)):
+            if (
+                w[j] == 1.0
+                and p2.imag < 0.0
+                and k2 == k
+                and abs(p2 - p.conjugate()) <= 1e-12 * abs(p)
+                and abs(r2 - r.conjugate()) <= 1e-12 * max(abs(r), 1e-300)
+            ):
+                w[i], w[j] = 2.0, 0.0
+                break
+    return w
 
 
 def _laurent_head(pf: MLPartialFractions, nmax: float) -> list[tuple[int, complex]]:
