@@ -223,3 +223,14 @@ def test_time_responses_match_siso_channels() -> None:
     np.testing.assert_allclose(fr.outputs[1], ref, rtol=1e-10, atol=1e-12)
     imp = G[:, "u2"].impulse_response(t)
     assert imp.outputs.shape[0] == 2
+
+
+def test_analysis_functions_accept_transfer_matrices() -> None:
+    Gi = _int_matrix()
+    assert foc.h2norm(Gi) == Gi.h2norm()
+    assert foc.hinfnorm(Gi) == Gi.hinfnorm()
+    rep = foc.stability(G)
+    assert rep.stable and rep.message.startswith("stable: all 4 entries")
+    bad = FOTFMatrix([["1/(s^0.5+1)", "1/(s^2.3+1)"]], inputs=["a", "b"])
+    r2 = foc.stability(bad)
+    assert not r2.stable and "y[0] <- b" in r2.message and r2.n_unstable == 2

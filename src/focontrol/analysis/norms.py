@@ -171,8 +171,9 @@ def hinfnorm(sys: Any) -> tuple[float, float]:
 
     Parameters
     ----------
-    sys : FOTF, SISO FOSS or SISO control.TransferFunction/StateSpace
-        System (delays allowed).
+    sys : FOTF, SISO FOSS, SISO control.TransferFunction/StateSpace or FOTFMatrix
+        System (delays allowed); a transfer matrix gives
+        sup_omega sigma_max (:meth:`FOTFMatrix.hinfnorm`).
 
     Returns
     -------
@@ -217,6 +218,10 @@ def hinfnorm(sys: Any) -> tuple[float, float]:
     >>> round(val, 10), round(w, 4)
     (1.4142135624, 0.7937)
     """
+    from ..lti.fotf_matrix import FOTFMatrix
+
+    if isinstance(sys, FOTFMatrix):
+        return sys.hinfnorm()
     g = _causal_siso(sys)
     if g.is_zero():
         return 0.0, 0.0
@@ -248,8 +253,9 @@ def h2norm(sys: Any, *, rtol: float = 1e-10) -> float:
 
     Parameters
     ----------
-    sys : FOTF, SISO FOSS or SISO control.TransferFunction/StateSpace
-        System (an input-output delay does not change the norm).
+    sys : FOTF, SISO FOSS, SISO control.TransferFunction/StateSpace or FOTFMatrix
+        System (an input-output delay does not change the norm); a transfer
+        matrix gives sqrt(sum_ij ||G_ij||_2^2) (:meth:`FOTFMatrix.h2norm`).
     rtol : float, default 1e-10
         Relative tolerance of the quadrature (of the squared norm).
 
@@ -291,6 +297,10 @@ def h2norm(sys: Any, *, rtol: float = 1e-10) -> float:
     0.707106781187
     """
     rtol = check_real("rtol", rtol, gt=0.0, le=1e-3)
+    from ..lti.fotf_matrix import FOTFMatrix
+
+    if isinstance(sys, FOTFMatrix):
+        return sys.h2norm()
     g = _causal_siso(sys)
     if g.is_zero():
         return 0.0

@@ -532,10 +532,11 @@ def stability(
 
     Parameters
     ----------
-    sys : FOTF, FOSS, control.TransferFunction or control.StateSpace
+    sys : FOTF, FOSS, FOTFMatrix, control.TransferFunction or control.StateSpace
         System whose poles (roots of the denominator, eigenvalues of A) are
         tested; for a closed loop pass the closed-loop model (e.g.
-        ``foc.feedback(K * G)``).
+        ``foc.feedback(K * G)``). A transfer matrix is stable iff every
+        entry is (:meth:`FOTFMatrix.stability`).
     method : {"auto", "matignon", "principal-sheet", "argument-principle"}, default "auto"
         "auto" uses Matignon's test on the companion matrix when the
         denominator is delay-free, commensurate and of integer orders or
@@ -607,6 +608,10 @@ def stability(
     method = check_option("method", method, _METHODS)
     tol = check_real("tol", tol, ge=0.0)
     max_roots = check_int("max_roots", max_roots, ge=1)
+    from ..lti.fotf_matrix import FOTFMatrix
+
+    if isinstance(sys, FOTFMatrix):
+        return sys.stability()  # BIBO iff every entry is
     model = _coerce_model(sys)
     if isinstance(model, FOTF) and not model.is_causal():
         return _not_defined(model)

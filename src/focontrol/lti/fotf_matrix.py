@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -25,6 +25,9 @@ from .commensurate import commensurate_base, lambda_polynomial, principal_sheet_
 from .foss import FOSS, _companion
 from .fotf import FOTF
 from .fpoly import ORDER_TOL
+
+if TYPE_CHECKING:
+    from ..analysis.stability import StabilityReport
 
 __all__ = ["FOTFMatrix", "append", "mimo_interconnect", "mimo_parallel", "mimo_series"]
 
@@ -705,7 +708,7 @@ class FOTFMatrix:
         integer = abs(f.alpha - round(f.alpha)) <= ORDER_TOL
         return principal_sheet_roots(lam, f.alpha, integer=integer)
 
-    def stability(self) -> Any:
+    def stability(self) -> StabilityReport:
         """BIBO stability: every entry stable.
 
         Returns

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from ._freq import bode_plot, nichols_plot, nyquist_plot
 from ._rlocus import root_locus_plot
+from ._sigma import singular_values_plot
 from .sweep_figures import pidk_heatmap, robustness_histograms
 
 __all__ = [
@@ -24,4 +25,5 @@ __all__ = [
     "pidk_heatmap",
     "robustness_histograms",
     "root_locus_plot",
+    "singular_values_plot",
 ]
