@@ -175,3 +175,45 @@ def test_bad_input() -> None:
         count_sheet_roots(FPoly([1.0, 1.0], [1.5, 0.0]), phi=4.0)
     with pytest.raises(ValueError, match="method"):
         foc.fotf("1/(s^0.5+1)").poles(method="eig")
+
+
+@pytest.mark.parametrize(
+    "model",
+    [
+        "1/(s^(2/3)-s^(1/2)+1/2)",
+        "1/(s^(2/3)-s^(1/2)+3/2)",
+        "1/(0.8s^2.2+0.5s^0.9+1)",
+        "(s^0.5+1)/(s^2.3+2s^1.1+0.5)",
+        "1/(s^1.5-2s^0.5+3)",
+        "1/(s^2.3+1)",
+        "1/(s^0.7*(s^1.3+2))",
+        "1/(s^3-s^2.5+0.2)",
+    ],
+)
+def test_stability_decisions_agree_across_routes(model: str) -> None:
+    g = foc.fotf(model)
+    fast = foc.stability(g, method="principal-sheet")
+    comp = foc.stability(g, method="matignon")
+    assert fast.method == "principal-sheet"
+    assert (fast.stable, fast.marginal, fast.n_unstable) == (
+        comp.stable,
+        comp.marginal,
+        comp.n_unstable,
+    )
+    if fast.poles[fast.poles != 0].size:
+        assert fast.min_angle_margin == pytest.approx(comp.min_angle_margin, abs=1e-9)
+    else:  # no principal-sheet root: the fast route reports the bound q pi/2
+        assert fast.min_angle_margin == pytest.approx(fast.q * math.pi / 2, rel=1e-15)
+        assert fast.min_angle_margin <= comp.min_angle_margin
+
+
+@pytest.mark.parametrize("k", [0.2, 0.4, 0.6, 0.8, 0.99])
+def test_paper_loops_fast_route_agrees_with_matignon(k: float) -> None:
+    g = closed_loop_model(k)
+    fast = foc.stability(g, method="principal-sheet")
+    if k == 0.99:
+        assert not fast.stable and fast.n_unstable == 2  # companion: see the slow test
+        return
+    comp = foc.stability(g, method="matignon")
+    assert fast.stable == comp.stable and fast.n_unstable == comp.n_unstable
+    assert _match(fast.poles, comp.poles) < 1e-10

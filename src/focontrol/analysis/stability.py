@@ -579,7 +579,10 @@ def stability(
     certified by an argument-principle count
     (:func:`focontrol.lti.sheet_roots.sheet_roots`), O(n_terms x n_poles),
     independent of the lambda-degree (milliseconds for the paper's
-    PID^0.99 loop, lambda-degree 600). Argument
+    PID^0.99 loop, lambda-degree 600); it sees only the principal-sheet
+    lambda-roots, so ``roots`` holds those and ``min_angle_margin`` is
+    their smallest margin, or the lower bound q pi/2 when there are none
+    (every other lambda-root has |arg lambda| >= q pi). Argument
     principle: O(n_terms N) with N ~ 60 points per decade plus
     pi/(4 tau_max)-spaced points for delays, refined where the phase
     moves fast; the winding is exact up to floating point (integer
