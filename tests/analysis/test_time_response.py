@@ -446,7 +446,7 @@ def test_step_response_rejects_order_and_method() -> None:
 
 def test_step_response_rejects_sys() -> None:
     with pytest.raises(TypeError, match="sys must be an FOTF"):
-        foc.step_response("1/(s+1)", 1.0)
+        foc.step_response([1.0], 1.0)
     with pytest.raises(ValueError, match="sys must be causal"):
         foc.step_response(foc.fotf("1/(s + 1)") / foc.fotf("exp(-1s)"), 1.0)
 

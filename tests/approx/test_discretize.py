@@ -434,7 +434,7 @@ def test_discretize_rejects_alpha(method: str, alpha: float) -> None:
 
 def test_discretize_rejects_op_type() -> None:
     with pytest.raises(TypeError, match="op must be a real order alpha or an FOTF"):
-        discretize("s^0.5", 0.01, method="gl")  # type: ignore[arg-type]
+        discretize([0.5], 0.01, method="gl")
 
 
 def test_discretize_rejects_memory() -> None:
