@@ -611,3 +611,20 @@ def test_response_labels_and_plot() -> None:
     rm.plot()
     foc.initial_response(mimo, 2.0, [1.0, 1.0]).plot()
     plt.close("all")
+
+
+def test_coarse_grid_order3_instability_is_not_the_default() -> None:
+    # the third-order formula grows spuriously for a mode with damping ratio
+    # 0.01 at w h = 1; an explicit "gl" defaults to the A-stable order 2 and
+    # "auto" refines out of the unstable range
+    g = foc.fotf("1/(s^2 + 0.02s + 1)")
+    t = np.arange(0.0, 400.0, 1.0)
+    assert np.max(np.abs(foc.step_response(g, t, method="gl", order=3).outputs)) > 1e3
+    assert np.max(np.abs(foc.step_response(g, t, method="gl").outputs)) < 2.5
+    # a lambda-degree of 22 on 2000 points is too costly for the exact default
+    g22 = g * foc.fotf("(s^0.1 + 1)/(s^0.1 + 1.000001)")
+    t = np.arange(0.0, 2000.0, 1.0)
+    r = foc.step_response(g22, t)
+    assert r.method == "gl" and r.order == 3
+    ref = foc.step_response(g, t[::20], method="exact").outputs
+    assert np.max(np.abs(r.outputs[::20] - ref)) <= 2e-3 * np.max(np.abs(ref))

@@ -75,8 +75,12 @@ _MAX_ORDER = 6
 _AUTO_MAX_DEGREE = 24
 #: ... and up to this many Mittag-Leffler evaluations (samples x partial fractions).
 _AUTO_EXACT_BUDGET = 25_000
-#: Default order of the Lubich formula of step and impulse responses.
+#: Default order of the Lubich formula of step and impulse responses: 3 for
+#: "auto" (its refinement also steps out of the small instability sliver of
+#: the third-order formula next to the imaginary axis), 2 (A-stable, no
+#: spurious growth on any grid) for an explicit "gl".
 _DEFAULT_ORDER = 3
+_DEFAULT_GL_ORDER = 2
 #: "auto" refines the gl step until the estimated error is below this fraction
 #: of the response's scale (a 5x margin on the 1e-3 accuracy it promises).
 _AUTO_RTOL = 2e-4
@@ -502,7 +506,8 @@ def _gl_refined(
             cur = yk[::k]
             ok = np.isfinite(cur[1:]) & np.isfinite(prev[1:])
             if not np.any(ok):
-                return cur, dropped, math.inf, False
+                prev, last = cur, math.nan
+                continue
             scale = float(np.max(np.abs(cur[1:][ok])))
             diff = float(np.max(np.abs(cur[1:][ok] - prev[1:][ok])))
             r = float(_effective_order(g, hk, m, p))
@@ -582,7 +587,10 @@ def _standard(
     sys: Any, timepts: Any, method: str, order: int | None, m: int
 ) -> control.TimeResponseData:
     plant = _plant(sys)
-    p = _DEFAULT_ORDER if order is None else check_int("order", order, ge=1, le=_MAX_ORDER)
+    if order is None:
+        p = _DEFAULT_GL_ORDER if method == "gl" else _DEFAULT_ORDER
+    else:
+        p = check_int("order", order, ge=1, le=_MAX_ORDER)
     t, h, uniform = _grid(plant, timepts, 4)
     kind = "step" if m == 1 else "impulse"
     meth = _choose(plant, method, kind, t.shape[0], uniform)
@@ -665,7 +673,10 @@ def step_response(
         2e-4 of the response's scale (values reported on the given grid).
         The choice is in the response's ``method`` attribute and its title.
     order : int, optional
-        Order p of the Lubich formula, 1 <= p <= 6 (gl only); default 3.
+        Order p of the Lubich formula, 1 <= p <= 6 (gl only); default 3
+        with "auto" (refined), 2 with an explicit "gl" (A-stable: orders
+        >= 3 can grow spuriously on a grid too coarse for a mode with
+        damping ratio below about 0.07).
 
     Returns
     -------
@@ -748,7 +759,7 @@ def impulse_response(
     method : {"auto", "gl", "exact"}, default "auto"
         As for :func:`step_response` (same accuracy target for "auto").
     order : int, optional
-        Order p of the Lubich formula, 1 <= p <= 6 (gl only); default 3.
+        As for :func:`step_response`.
 
     Returns
     -------
