@@ -885,7 +885,9 @@ class FOTFMatrix:
             resp.trace_labels = [f"From {nm}" for nm in self.input_labels]
         return resp
 
-    def step_response(self, timepts: Any = None, *, method: str = "auto", order: int = 1) -> Any:
+    def step_response(
+        self, timepts: Any = None, *, method: str = "auto", order: int | None = None
+    ) -> Any:
         """Step responses of every channel with the fast engine.
 
         Parameters
@@ -894,8 +896,9 @@ class FOTFMatrix:
             Times (uniform grid) or the final time; default from the poles.
         method : {"auto", "gl", "exact"}, default "auto"
             As :func:`focontrol.step_response`.
-        order : int, default 1
-            Lubich order of the GL engine.
+        order : int, optional
+            Lubich order of the GL engine; default as :func:`focontrol.step_response`
+            (3 with the accuracy-controlled "auto", 2 with "gl").
 
         Returns
         -------
@@ -911,7 +914,9 @@ class FOTFMatrix:
 
         return self._relabel(step_response(self, timepts, method=method, order=order))
 
-    def impulse_response(self, timepts: Any = None, *, method: str = "auto", order: int = 1) -> Any:
+    def impulse_response(
+        self, timepts: Any = None, *, method: str = "auto", order: int | None = None
+    ) -> Any:
         """Impulse responses of every channel with the fast engine.
 
         Parameters
@@ -920,8 +925,9 @@ class FOTFMatrix:
             Times or the final time.
         method : {"auto", "gl", "exact"}, default "auto"
             As :func:`focontrol.impulse_response`.
-        order : int, default 1
-            Lubich order of the GL engine.
+        order : int, optional
+            Lubich order of the GL engine; default as :func:`focontrol.step_response`
+            (3 with the accuracy-controlled "auto", 2 with "gl").
 
         Returns
         -------
