@@ -25,7 +25,7 @@ from ._cli import Done, Job, run_batch
 
 G = "1/(0.8s^2.2+0.5s^0.9+1)"
 OPT = ("tune", "optimal", "1/(s+1)^3", "--structure", "pi", "--maxfev", "8")
-DEMO = ("--duration", "0.05", "--orders", "0.6", "--memory", "5", "--no-sensitivity")
+DEMO = ("--duration", "0.05", "--orders", "0.6", "--memory", "5", "20", "--no-sensitivity")
 HAS_IDENT = any(hasattr(focontrol.ident, f) for f in ("fit_fotf_time", "fit_fotf_frequency"))
 HAS_APP = importlib.util.find_spec("focontrol.app") is not None
 HAS_SWEEP = importlib.util.find_spec("focontrol.cli.sweep_cmd") is not None
@@ -59,7 +59,7 @@ def _jobs(model_json: str) -> dict[str, Job]:
         "tune_amigo": Job(_argv("tune amigo 1 0.5 2 --structure pid --json --save c.json")),
         "tune_optimal_tty": Job((*OPT, "--json"), tty=True),
         "identify": Job(("identify", "data.csv")),
-        "demo": Job(("demo", *DEMO, "--no-figures", "--json", "--out", "demo")),
+        "demo": Job(("demo", *DEMO, "--json", "--out", "demo")),
         "bad_model": Job(("analyze", "1/(s+")),
     }
     # a port out of range is refused before any server starts (with or without the app)
@@ -191,10 +191,18 @@ def test_progress_bar_on_a_terminal(runs) -> None:
         assert runs[0][key].stderr == "", key
 
 
-def test_demo_json(runs) -> None:
-    out = json.loads(_ok(runs, "demo").stdout)
-    assert out["command"] == "demo" and "k=0.6, L/T=5" in out["metrics"]
-    assert (runs[1] / "demo" / "paper_pidk_backlash.md").exists()
+def test_demo_writes_report_and_json(runs) -> None:
+    r = _ok(runs, "demo")
+    out = json.loads(r.stdout)  # with --json the table goes to stderr
+    assert out["command"] == "demo" and {"k=0.6, L/T=5", "k=0.6, L/T=20"} <= set(out["metrics"])
+    assert "res RMS" in r.stderr and "k=1 (backward)" in r.stderr
+    d = runs[1] / "demo"
+    assert json.loads((d / "paper_pidk_metrics.json").read_text()) == out["metrics"]
+    report = (d / "paper_pidk_backlash.md").read_text()
+    assert "## Model assumptions" in report and "## The paper's claims" in report
+    assert "Continuous-time closed-loop stability" in report
+    assert (d / "fig12_plant_bode.png").stat().st_size > 1000
+    assert (d / "fig19_interpolation.png").exists()
 
 
 @pytest.mark.skipif(HAS_IDENT, reason="focontrol.ident has identification now")
