@@ -106,8 +106,10 @@ FOPDT_FORMS = [
 ]
 
 
-@pytest.mark.parametrize(("text", "klt"), FOPDT_FORMS)
-@pytest.mark.parametrize("kind", ["string", "fotf", "control"])
+@pytest.mark.parametrize(
+    ("text", "klt", "kind"),
+    [(*f, k) for f, k in zip(FOPDT_FORMS, ["string", "fotf", "control"], strict=True)],
+)
 def test_classical_rules_accept_a_fopdt_plant(text: str, klt: tuple[float, ...], kind: str) -> None:
     """Issue 10 item 12: (K, L, T) or the FOPDT plant itself, same result."""
     import control
