@@ -108,14 +108,9 @@ def _register(sub: Any, module: str) -> None:
     before = set(sub.choices)
     try:
         mod = importlib.import_module(qualified)
-    except ModuleNotFoundError as exc:
-        if exc.name == qualified:
-            return  # not written yet
-        if module not in _OPTIONAL_COMMANDS:
-            raise
-        _unavailable(sub, _OPTIONAL_COMMANDS[module], exc)
-        return
     except ImportError as exc:
+        if isinstance(exc, ModuleNotFoundError) and exc.name == qualified:
+            return  # not written yet
         if module not in _OPTIONAL_COMMANDS:
             raise
         _unavailable(sub, _OPTIONAL_COMMANDS[module], exc)
