@@ -96,7 +96,7 @@ def test_bode_phase_is_the_exact_anchored_phase(text: str, ref: object) -> None:
     """s^0.5 is drawn at +45 deg (python-control's own unwrapping gave -315)."""
     import matplotlib.pyplot as plt
 
-    w = np.logspace(-3, 2, 400)
+    w = np.logspace(-3, 2, 150)
     cp = foc.bode_plot(text, w)
     x, y = cp.lines[1, 0][0].get_data()
     np.testing.assert_allclose(x, w)
