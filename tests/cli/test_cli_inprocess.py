@@ -289,6 +289,15 @@ def test_jsonable_is_strict_json() -> None:
         jsonable(object())
 
 
+def test_phase_is_anchored_at_the_low_frequency_asymptote(capsys) -> None:
+    assert main(["bode", "2/s^2.5", "--omega-limits", "0.1", "10", "--omega-num", "5"]) == 0
+    rows = [ln.split(",") for ln in capsys.readouterr().out.splitlines()[1:]]
+    np.testing.assert_allclose([float(r[4]) for r in rows], -225.0, rtol=1e-12)  # not +135
+    np.testing.assert_allclose(
+        [float(r[3]) for r in rows], 20 * np.log10(2 / np.geomspace(0.1, 10, 5) ** 2.5)
+    )
+
+
 def test_analyze_text_names_the_method(capsys) -> None:
     assert main(["analyze", "exp(-0.2s)/(s^1.5+0.8s^0.7+1)"]) == 0
     out = capsys.readouterr().out

@@ -121,7 +121,8 @@ def test_frequency_commands_equal_library(runs) -> None:
     H = np.asarray(frd.complex).ravel()
     _close(out["re"], H.real)
     _close(out["mag_db"], 20 * np.log10(np.abs(H)))
-    _close(out["phase_deg"], np.degrees(np.unwrap(np.angle(H))))  # unwrapped, degrees
+    # the exact anchored phase; for this G (starting at 0 deg) also the unwrapped angle
+    np.testing.assert_allclose(out["phase_deg"], np.degrees(np.unwrap(np.angle(H))), atol=1e-9)
     nic = json.loads(_ok(runs, "nichols").stdout)
     _close(nic["im"], np.asarray(foc.frequency_response(g, omega_num=20).complex).imag.ravel())
     _ok(runs, "nyquist")

@@ -55,7 +55,8 @@ def add_parser(subparsers: Any) -> None:
             name,
             help=help_,
             description=f"{title} of MODEL, evaluated exactly at s = j omega "
-            "(no approximation); phase in degrees, unwrapped.",
+            "(no approximation); phase in degrees, continuous and anchored at its "
+            "low-frequency asymptote (1/s^2.5 starts at -225 deg).",
             examples=f"""
                 focontrol {name} "1/(0.8s^2.2+0.5s^0.9+1)" --out {name}.png
                 focontrol {name} "exp(-0.5s)/(s^0.5+1)" --omega-limits 1e-2 1e2 --csv {name}.csv
@@ -148,9 +149,19 @@ def frequency_data(model: Any, args: argparse.Namespace) -> tuple[Any, dict[str,
             "im": H.imag,
             "mag": mag,
             "mag_db": 20 * np.log10(mag),
-            "phase_deg": np.degrees(np.unwrap(np.angle(H))),
+            "phase_deg": np.degrees(_phase(model, frd.omega, H)),
         }
     return frd, cols
+
+
+def _phase(model: Any, omega: Any, H: Any) -> Any:
+    """The phase the plots draw: continuous, anchored at its w -> 0 asymptote."""
+    from ..analysis.frequency import _exact_phase
+    from ..lti import FOTF
+
+    if isinstance(model, FOTF):
+        return _exact_phase(model, np.asarray(omega, dtype=float))
+    return np.unwrap(np.angle(H))  # FOSS: unwrapped from the first frequency
 
 
 def _plot_frequency(kind: str, model: Any, args: argparse.Namespace) -> Any:
