@@ -217,3 +217,10 @@ def test_paper_loops_fast_route_agrees_with_matignon(k: float) -> None:
     comp = foc.stability(g, method="matignon")
     assert fast.stable == comp.stable and fast.n_unstable == comp.n_unstable
     assert _match(fast.poles, comp.poles) < 1e-10
+
+
+def test_forced_argument_principle_on_huge_orders_is_bounded() -> None:
+    rep = foc.stability(foc.fotf("1/(s^100000+1)"), method="argument-principle")
+    assert rep.method == "argument-principle" and rep.n_unstable == 50000
+    with pytest.raises(ValueError, match="max_roots"):
+        foc.stability(foc.fotf("1/(s^1e9+1)"), method="matignon")

@@ -52,6 +52,7 @@ __all__ = ["StabilityReport", "is_stable", "stability"]
 
 _EPS = float(np.finfo(float).eps)
 _METHODS = ("argument-principle", "auto", "matignon", "principal-sheet")
+_AP_SPAN = 1000.0  # delay-free order spans above this are counted in ln s
 
 
 @dataclass(frozen=True)
@@ -467,6 +468,11 @@ def _fotf_report(
             f"{q:.6g}), more than max_roots={max_roots} (pass a larger max_roots)"
         )
         raise ValueError(f"method='matignon' is not applicable: {reason}; use method='auto'")
+    if not D.has_delays() and D.degree - D.min_order > _AP_SPAN:
+        # j omega sampling of s^A overflows and needs ~A points: count in ln s instead
+        from ._sheet_stability import _count_report
+
+        return _improper_note(g, _count_report(D, q, D.min_order > 0, what, max_roots))
     if method == "argument-principle" or not can_matignon:
         rep = _argument_principle(D, what)
     else:
