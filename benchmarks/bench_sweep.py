@@ -14,9 +14,12 @@ efficiency. The scheduling overhead per point is measured three ways: with a
 no-op point function on 2 workers (wall time and CPU time per point: the
 whole cost of a Dask round trip), on the paper sweep as the worker idle
 time per point ((workers x wall - summed in-worker time) / points), and as
-the extra CPU per point (client + scheduler + workers, minus the CPU of the
-serial run). On a shared, oversubscribed machine the wall-clock figures
-measure the machine's load as much as the sweep; the CPU figures do not.
+the CPU per point spent outside the point function (client + scheduler +
+workers, minus the thread CPU time of the function calls themselves), split
+into the idle cluster's background CPU (measured over 3 s before the run,
+times the run's wall time) and the rest, the scheduling cost proper. On a
+shared, oversubscribed machine the wall-clock figures measure the machine's
+load as much as the sweep; the CPU figures do not.
 Every run is checked to give the same table as the serial one (wall times
 aside). Imports and first-call set-up
 are done before each clock starts (one warm-up point in this process and in
@@ -34,10 +37,10 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import argparse
 import time
-from functools import partial
 from typing import Any
 
 import focontrol as foc
+import focontrol.sweep._run as sweep_run
 from focontrol.sweep._paper import paper_pidk_point
 
 GRID: dict[str, list[Any]] = {
@@ -48,6 +51,14 @@ GRID: dict[str, list[Any]] = {
     "delay": [0, 1],
     "encoder": [8000],
 }
+
+
+def cpu_point(**params: Any) -> dict[str, Any]:
+    """The paper point plus the CPU time of its own thread (``cpu``, s)."""
+    t0 = time.thread_time()
+    out: dict[str, Any] = paper_pidk_point(**params, duration=0.2, load_time=0.1)
+    out["cpu"] = time.thread_time() - t0
+    return out
 
 
 def noop(i: int) -> dict[str, int]:
@@ -92,7 +103,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--points", type=int, default=2000)
     n = ap.parse_args().points
-    func = partial(paper_pidk_point, duration=0.2, load_time=0.1)
+    func = cpu_point
     grid = points(n)
     print(f"{len(grid)} points of the paper sweep (0.2 s simulated per point)", flush=True)
     func(**grid[0])  # imports and first-call set-up outside the timings
@@ -100,8 +111,10 @@ def main() -> None:
     t_ser, ref = timed(lambda: foc.sweep(func, grid, progress=False))
     cpu_ser = time.process_time() - cpu0
     work = float(ref["wall_time"].sum())
+    own = float(ref["cpu"].sum())
     print(f"serial      : {t_ser:8.1f} s  {n / t_ser:7.2f} pt/s  (mean point {1e3 * work / n:.1f} "
-          f"ms wall, {1e3 * cpu_ser / n:.1f} ms CPU)", flush=True)  # fmt: skip
+          f"ms wall, {1e3 * own / n:.1f} ms CPU; driver {1e3 * (cpu_ser - own) / n:.2f} ms "
+          "CPU/pt)", flush=True)  # fmt: skip
     for workers in (1, 2):
         t0 = time.perf_counter()
         with (
@@ -112,17 +125,26 @@ def main() -> None:
         ):
             start = time.perf_counter() - t0
             c.run(warm_up)
+            b0 = cluster_cpu(c)
+            time.sleep(3.0)
+            idle_rate = (cluster_cpu(c) - b0) / 3.0  # CPU s/s of the idle cluster
             c0 = cluster_cpu(c)
             t, df = timed(lambda c=c: foc.sweep(func, grid, scheduler=c, progress=False))
-            extra = (cluster_cpu(c) - c0 - cpu_ser) / n
-            pd.testing.assert_frame_equal(df.drop(columns="wall_time"),
-                                          ref.drop(columns="wall_time"))  # fmt: skip
+            total = cluster_cpu(c) - c0
+            extra = (total - float(df["cpu"].sum())) / n
+            per_point = extra - idle_rate * t / n
+            pd.testing.assert_frame_equal(df.drop(columns=["wall_time", "cpu"]),
+                                          ref.drop(columns=["wall_time", "cpu"]))  # fmt: skip
             busy = float(df["wall_time"].sum())
             idle = (workers * t - busy) / n
             print(f"{workers} worker(s) : {t:8.1f} s  {n / t:7.2f} pt/s  speed-up "
                   f"{t_ser / t:4.2f}  efficiency {t_ser / t / workers:5.1%}  "
-                  f"worker idle/pt {1e3 * idle:5.2f} ms  extra CPU/pt {1e3 * extra:5.2f} ms  "
-                  f"(cluster start {start:.1f} s, mean point {1e3 * busy / n:.1f} ms wall)",
+                  f"worker idle/pt {1e3 * idle:5.2f} ms  "
+                  f"CPU/pt outside func {1e3 * extra:5.2f} ms = idle cluster "
+                  f"{1e3 * idle_rate * t / n:5.2f} ({100 * idle_rate:.0f} % of a core) + "
+                  f"scheduling {1e3 * per_point:5.2f} ms  "
+                  f"(cluster start {start:.1f} s, mean point {1e3 * busy / n:.1f} ms wall, "
+                  f"{1e3 * float(df['cpu'].sum()) / n:.1f} ms CPU)",
                   flush=True)  # fmt: skip
             if workers == 2:
                 nn = max(n, 2000)
@@ -135,6 +157,18 @@ def main() -> None:
                 print(f"no-op points on 2 workers: {nn} in {t_noop:.2f} s = "
                       f"{1e3 * t_noop / nn:.2f} ms/pt wall, {1e3 * cpu_noop / nn:.2f} ms/pt CPU",
                       flush=True)  # fmt: skip
+                chunking = sweep_run._MAX_CHUNK
+                sweep_run._MAX_CHUNK = 1  # one Dask task per point: the per-task cost
+                try:
+                    c0 = cluster_cpu(c)
+                    t_task, _ = timed(
+                        lambda c=c, g=noop_grid: foc.sweep(noop, g, scheduler=c, progress=False)
+                    )
+                    cpu_task = cluster_cpu(c) - c0
+                finally:
+                    sweep_run._MAX_CHUNK = chunking
+                print(f"  one task per no-op point: {1e3 * t_task / nn:.2f} ms/pt wall, "
+                      f"{1e3 * cpu_task / nn:.2f} ms/pt CPU", flush=True)  # fmt: skip
     cpu0 = time.process_time()
     t_noop_s, _ = timed(lambda: foc.sweep(noop, {"i": list(range(20000))}, progress=False))
     cpu_noop_s = time.process_time() - cpu0

@@ -246,3 +246,18 @@ def test_import_is_lazy_and_package_is_callable() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code2], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "ok"
+
+
+def _kw(**params: Any) -> dict[str, Any]:
+    return {"n": len(params)}
+
+
+def _kw_seed(seed: int, **params: Any) -> dict[str, Any]:
+    return {"n": len(params), "s": seed}
+
+
+def test_sweep_passes_the_seed_only_to_a_seed_parameter() -> None:
+    df = foc.sweep(_kw, {"a": [1], "b": [2]}, progress=False)
+    assert df["n"].tolist() == [2] and df["error"].isna().all()
+    df = foc.sweep(_kw_seed, {"a": [1], "b": [2]}, progress=False, seed=4)
+    assert df["n"].tolist() == [2] and df["s"].tolist() == df["seed"].tolist()

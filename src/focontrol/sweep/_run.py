@@ -30,26 +30,26 @@ __all__ = ["sweep"]
 
 #: futures in flight per worker thread (enough to hide the round trip)
 _IN_FLIGHT_PER_THREAD = 8
-#: target duration of one Dask task: fast points are grouped into chunks
-_TASK_SECONDS = 0.05
+#: target duration of one Dask task: faster points are grouped into chunks
+_TASK_SECONDS = 0.5
 #: most points per task
 _MAX_CHUNK = 256
 
 
 def _accepts(func: Callable[..., Any]) -> tuple[set[str] | None, bool]:
-    """(named keyword parameters or None if any are accepted, accepts ``seed``)."""
+    """(keyword parameters, or None if any are accepted; has a parameter named ``seed``)."""
     try:
         sig = inspect.signature(func)
     except (TypeError, ValueError):
         return None, False
     params = sig.parameters.values()
-    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params):
-        return None, True
     named = {
         p.name
         for p in params
         if p.kind in (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)
     }
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params):
+        return None, "seed" in named
     return named, "seed" in named
 
 
@@ -258,8 +258,8 @@ def sweep(
     func : callable
         Picklable function of keyword arguments (the grid's parameter
         names) returning a dict of scalars (bool, int, float, str or
-        None). If it takes a ``seed`` argument it receives the point's
-        seed (see Notes).
+        None). If it has a parameter named ``seed`` it receives the
+        point's seed (see Notes); ``**kwargs`` alone does not.
     grid : dict, list of dict or Design
         A dict of value lists (the Cartesian product, last name varying
         fastest), a list of point dicts with the same names, or a seeded
@@ -316,9 +316,11 @@ def sweep(
     run again elsewhere (a point that kills several workers ends as a
     ``KilledWorker`` error). Crash safety: with a store each finished row
     is journalled at once, so a killed sweep resumes with every finished
-    point. Cost: about 1 ms of scheduling per point on a local cluster
-    (see BENCHMARKS.md); the driver keeps 8 futures per worker thread in
-    flight, so memory does not grow with the grid. Scripts that start a
+    point. Cost: one Dask task costs about 1 ms of CPU on an idle
+    machine (6 ms measured on the loaded 2-core test machine, see
+    BENCHMARKS.md), so points faster than 0.5 s are grouped into tasks of
+    about 0.5 s (their rows arrive together); the driver keeps 8 tasks
+    per worker thread in flight, so memory does not grow with the grid. Scripts that start a
     local cluster must guard their entry point with
     ``if __name__ == "__main__":`` (worker processes are spawned).
 
