@@ -234,3 +234,17 @@ def test_analysis_functions_accept_transfer_matrices() -> None:
     bad = FOTFMatrix([["1/(s^0.5+1)", "1/(s^2.3+1)"]], inputs=["a", "b"])
     r2 = foc.stability(bad)
     assert not r2.stable and "y[0] <- b" in r2.message and r2.n_unstable == 2
+
+
+def test_mimo_foss_round_trip_fractional() -> None:
+    """A 2 x 2 commensurate FOSS (alpha = 0.5): transfer matrix, minimal realization, poles."""
+    m = FOSS(0.5 * A_INT, B_INT, C_INT, [[0.0, 0.1], [0.0, 0.0]], 0.5)
+    M = FOTFMatrix(m, inputs=["f", "g"], outputs=["x", "v"])
+    np.testing.assert_allclose(M(S), m(S), rtol=1e-10)
+    f = M.to_foss()
+    assert f.nstates == 3 and f.alpha == 0.5
+    np.testing.assert_allclose(f(S), m(S), rtol=1e-9)
+    np.testing.assert_allclose(
+        np.sort_complex(M.poles()), np.sort_complex(m.poles()), rtol=1e-8, atol=1e-12
+    )
+    assert M.is_stable() == m.is_stable()

@@ -99,7 +99,7 @@ class FOTFMatrix:
     >>> G.shape
     (2, 2)
     >>> G["y2", "u2"]
-    FOTF('2/(s^1.5 + 1)')
+    2/(s^1.5 + 1)
     """
 
     def __init__(
