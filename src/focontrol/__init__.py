@@ -111,6 +111,13 @@ _LAZY: dict[str, tuple[str, ...]] = {
         "tune_smith_predictor",
         "ziegler_nichols",
     ),
+    "ident": (
+        "IdentResult",
+        "ModelSelection",
+        "fit_fotf_frequency",
+        "fit_fotf_time",
+        "select_model",
+    ),
     "lti": (
         "FOSS",
         "FOTF",
@@ -195,6 +202,13 @@ if TYPE_CHECKING:
         tune_optimal,
         tune_smith_predictor,
         ziegler_nichols,
+    )
+    from .ident import (
+        IdentResult,
+        ModelSelection,
+        fit_fotf_frequency,
+        fit_fotf_time,
+        select_model,
     )
     from .lti import (
         FOSS,

@@ -1,5 +1,27 @@
-"""focontrol.ident: placeholder for FO system identification (not implemented yet)."""
+"""focontrol.ident: identification of FO models from frequency and time data (Book Ch. 14).
+
+* :func:`fit_fotf_frequency` -- commensurate models in s^q by Levy, Vinagre's
+  weighting or Sanathanan–Koerner, in an Arnoldi-orthogonalized basis; q fixed
+  or estimated.
+* :func:`fit_fotf_time` -- output-error fits of templates (FO-FOPDT, FO-IPDT,
+  two-pole FO, generalized Randles) or any parametrized FOTF on the fast
+  exact/Lubich simulation, with Caputo initial values.
+* :func:`select_model` -- AIC/BIC over a set of fits.
+
+Every fit returns an :class:`IdentResult` with Jacobian-based standard errors
+and confidence intervals.
+"""
 
 from __future__ import annotations
 
-__all__: list[str] = []
+from ._result import IdentResult
+from .frequency import fit_fotf_frequency
+from .time_domain import ModelSelection, fit_fotf_time, select_model
+
+__all__: list[str] = [
+    "IdentResult",
+    "ModelSelection",
+    "fit_fotf_frequency",
+    "fit_fotf_time",
+    "select_model",
+]
