@@ -78,3 +78,15 @@ def test_step_info_rejects_bad_input() -> None:
         foc.step_info(foc.fotf("1/(s+1)"), 1.0, RiseTimeLimits=(0.9, 0.1))
     with pytest.raises(TypeError, match="RiseTimeLimits"):
         foc.step_info(foc.fotf("1/(s+1)"), 1.0, RiseTimeLimits=0.5)  # type: ignore[arg-type]
+
+
+def test_step_info_of_transfer_matrix() -> None:
+    from focontrol.lti.fotf_matrix import FOTFMatrix
+
+    M = FOTFMatrix(
+        [[foc.fotf("1/(s + 1)"), foc.fotf("1/(s^0.5 + 2)")],
+         [foc.fotf("2/(s^2 + s + 1)"), foc.fotf("1/(s + 3)")]]
+    )
+    S = foc.step_info(M, 10.0)
+    assert S[1][0]["Overshoot"] == pytest.approx(100 * math.exp(-math.pi / math.sqrt(3)), abs=1e-3)
+    assert S[0][1]["SteadyStateValue"] == pytest.approx(0.5)

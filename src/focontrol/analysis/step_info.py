@@ -23,6 +23,7 @@ import numpy as np
 from .._typing import ArrayLike
 from .._validation import as_float_array, check_real
 from ..lti import FOSS, FOTF
+from ..lti.fotf_matrix import FOTFMatrix
 from .time_response import step_response
 
 __all__ = ["step_info"]
@@ -52,7 +53,7 @@ def step_info(
 
     Parameters
     ----------
-    sysdata : FOTF, FOSS, str, control LTI system, control.TimeResponseData or array_like
+    sysdata : FOTF, FOSS, FOTFMatrix, str, control LTI system, TimeResponseData or array_like
         A model (simulated with :func:`focontrol.analysis.step_response`
         and its defaults: accurate to about 1e-3 of the response), a step
         response (focontrol's or python-control's), or samples y (shape
@@ -122,7 +123,9 @@ def step_info(
     if isinstance(sysdata, control.TimeResponseData):
         resp = sysdata
         gains = getattr(resp, "dcgain", None)
-    elif isinstance(sysdata, (FOTF, FOSS, str, control.TransferFunction, control.StateSpace)):
+    elif isinstance(
+        sysdata, (FOTF, FOSS, FOTFMatrix, str, control.TransferFunction, control.StateSpace)
+    ):
         resp = step_response(sysdata, timepts)
         gains = resp.dcgain
     else:
