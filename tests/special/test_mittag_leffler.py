@@ -147,6 +147,26 @@ def test_mittag_leffler_1_2_is_expm1_over_z() -> None:
     assert np.all(np.abs(got - ref) <= RTOL * np.abs(ref) + ATOL)
 
 
+@pytest.mark.parametrize(
+    ("z", "alpha", "beta"),
+    [
+        (cmath.exp(1j * math.pi / 4), 0.25, -1.0),
+        (0.9, 0.5, -2.0),
+        (-0.8 + 0.3j, 0.25, -1.0),
+        (2.5, 1.5, -4.5),
+        (-2.0, 1.5, -4.5),
+    ],
+)
+def test_mittag_leffler_series_does_not_stop_at_a_zero_of_rgamma(
+    z: complex, alpha: float, beta: float
+) -> None:
+    """1/Gamma(alpha k + beta) = 0 for some k > 2 once ended the small-|z| series there
+    (E_{0.25,-1}(e^{i pi/4}) was 0.8 off)."""
+    ref = ml_ref(z, alpha, beta)
+    got = mittag_leffler(z if isinstance(z, complex) else float(z), alpha, beta)
+    _check(z, complex(got), ref, f"E_{alpha},{beta}")
+
+
 def test_mittag_leffler_recurrence_in_beta() -> None:
     """E_{a,b}(z) = 1/Gamma(b) + z E_{a,a+b}(z) (series identity), dense in z."""
     z = np.linspace(-40, 8, 241)

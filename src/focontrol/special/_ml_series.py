@@ -39,8 +39,15 @@ def series_coefficients(alpha: float, beta: float, gamma: float, radius: float) 
         out.append(ck)
         bound = abs(ck) * radius**k
         peak = max(peak, bound)
-        if k > 2 and bound < 1e-18 * peak and bound <= prev and poch * radius**k < 1e300:
-            # also require that the next few terms are not larger (rgamma zeros)
+        # a zero of 1/Gamma (alpha k + beta a non-positive integer) is no sign of
+        # convergence: only a small non-zero term below its predecessor is
+        if (
+            ck != 0.0
+            and k > 2
+            and bound < 1e-18 * peak
+            and bound <= prev
+            and poch * radius**k < 1e300
+        ):
             break
         prev = bound if ck != 0.0 else prev
         poch *= (gamma + k) / (k + 1.0)
