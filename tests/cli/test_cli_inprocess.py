@@ -343,9 +343,39 @@ def test_identify_calls_the_library_when_it_exists(tmp_path, monkeypatch, capsys
     _, H, kw = seen["freq"]
     np.testing.assert_allclose(H, [-1j, -0.1], atol=1e-15)
     assert kw == {"q": 0.5, "n": 2}
+    assert main(["identify", str(tmp_path / "t.csv"), "--p0", "K=1", "a=0.5", "--json"]) == 0
+    assert seen["time"][3] == {"p0": {"K": 1.0, "a": 0.5}}
+    capsys.readouterr()
+    assert main(["identify", str(tmp_path / "t.csv"), "--p0", "K"]) == 2
+    assert "--p0: expected NAME=VALUE, got 'K'" in capsys.readouterr().err
+    assert main(["identify", str(tmp_path / "t.csv"), "--bounds", "K=1"]) == 2
+    assert "--bounds: expected NAME=LO:HI, got 'K=1'" in capsys.readouterr().err
     (tmp_path / "x.csv").write_text("a,b\n1,2\n")
     assert main(["identify", str(tmp_path / "x.csv")]) == 2
     assert "cannot tell the kind of data" in capsys.readouterr().err
+
+
+@pytest.mark.skipif(
+    not hasattr(focontrol.ident, "fit_fotf_frequency"), reason="no frequency-domain fit yet"
+)
+def test_identify_frequency_equals_library(tmp_path, capsys) -> None:
+    w = np.logspace(-2, 2, 40)
+    H = foc.fotf("1/(s+0.8s^0.5+1)")(1j * w)
+    lines = [f"{a!r},{b.real!r},{b.imag!r}" for a, b in zip(w.tolist(), H.tolist(), strict=True)]
+    (tmp_path / "f.csv").write_text("w,re,im\n" + "\n".join(lines) + "\n")
+    argv = ["identify", str(tmp_path / "f.csv"), "--q", "0.5", "--n", "0", "--m", "2"]
+    assert main([*argv, "--method", "levy", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    ref = focontrol.ident.fit_fotf_frequency(w, H, q=0.5, n=0, m=2, method="levy")
+    assert out["domain"] == "frequency" and out["method"] == ref.method
+    assert out["params"] == pytest.approx(ref.params, rel=1e-12)
+    assert out["params"] == pytest.approx({"a0": 1.0, "b0": 1.0, "b1": 0.8}, rel=1e-9)
+    assert main(argv) == 0
+    assert "params    a0 = 1 +-" in capsys.readouterr().out
+    assert main(["identify", str(tmp_path / "f.csv"), "--q", "0.5"]) == 2
+    assert "frequency data need --n" in capsys.readouterr().err
+    assert main(["identify", str(tmp_path / "f.csv"), "--n", "0", "--p0", "K=1"]) == 2
+    assert "--p0 is an option of time-domain fits" in capsys.readouterr().err
 
 
 def test_app_calls_serve(monkeypatch) -> None:

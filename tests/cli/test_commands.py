@@ -24,6 +24,7 @@ from focontrol.cli.tune_cmd import METHODS
 from ._cli import Done, Job, run_batch
 
 G = "1/(0.8s^2.2+0.5s^0.9+1)"
+G_ID = "1.5*exp(-0.5s)/(2s^0.8+1)"  # step data for identify (FO-FOPDT)
 OPT = ("tune", "optimal", "1/(s+1)^3", "--structure", "pi", "--maxfev", "8")
 DEMO = ("--duration", "0.05", "--orders", "0.6", "--memory", "5", "20", "--no-sensitivity")
 HAS_IDENT = any(hasattr(focontrol.ident, f) for f in ("fit_fotf_time", "fit_fotf_frequency"))
@@ -58,7 +59,7 @@ def _jobs(model_json: str) -> dict[str, Job]:
         ),
         "tune_amigo": Job(_argv("tune amigo 1 0.5 2 --structure pid --json --save c.json")),
         "tune_optimal_tty": Job((*OPT, "--json"), tty=True),
-        "identify": Job(("identify", "data.csv")),
+        "identify": Job(("identify", "data.csv", "--json", "--save", "fit.json")),
         "demo": Job(("demo", *DEMO, "--json", "--out", "demo")),
         "bad_model": Job(("analyze", "1/(s+")),
     }
@@ -74,7 +75,10 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict[str, Done], Pat
     d = tmp_path_factory.mktemp("cli")
     text = json.dumps(foc.fotf(G).to_dict())
     (d / "model.json").write_text(text)
-    (d / "data.csv").write_text("t,u,y\n0,1,0\n0.1,1,0.05\n0.2,1,0.1\n")
+    t = 0.05 * np.arange(201)
+    y = foc.step_response(foc.fotf(G_ID), t).outputs
+    rows = "\n".join(f"{a!r},1.0,{b!r}" for a, b in zip(t.tolist(), y.tolist(), strict=True))
+    (d / "data.csv").write_text("t,u,y\n" + rows + "\n")
     return run_batch(_jobs(text), d), d
 
 
@@ -206,12 +210,22 @@ def test_demo_writes_report_and_json(runs) -> None:
     assert (d / "fig19_interpolation.png").exists()
 
 
-@pytest.mark.skipif(HAS_IDENT, reason="focontrol.ident has identification now")
-def test_identify_says_not_available(runs) -> None:
+def test_identify_equals_library(runs) -> None:
     r = runs[0]["identify"]
-    assert r.returncode == 2
-    assert "identification is not available in this version" in r.stderr
-    assert len(r.stderr.strip().splitlines()) == 1
+    if not HAS_IDENT:
+        assert r.returncode == 2
+        assert "identification is not available in this version" in r.stderr
+        assert len(r.stderr.strip().splitlines()) == 1
+        return
+    out = json.loads(_ok(runs, "identify").stdout)
+    rows = np.loadtxt(runs[1] / "data.csv", delimiter=",", skiprows=1)
+    ref = focontrol.ident.fit_fotf_time(rows[:, 0], rows[:, 1], rows[:, 2])
+    assert out["domain"] == "time" and out["success"] == ref.success
+    assert out["params"] == pytest.approx(ref.params, rel=1e-9)
+    assert out["params"] == pytest.approx({"K": 1.5, "L": 0.5, "T": 2.0, "alpha": 0.8}, rel=1e-3)
+    assert out["stderr"] == pytest.approx(ref.stderr, rel=1e-6)
+    saved = foc.FOTF.from_dict(json.loads((runs[1] / "fit.json").read_text()))
+    assert saved == ref.model
 
 
 def test_app_bad_port_or_not_available(runs) -> None:

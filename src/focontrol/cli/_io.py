@@ -101,7 +101,13 @@ def model_text(model: Any) -> str:
 
 
 def model_json(model: Any) -> dict[str, Any]:
-    """``to_dict()`` of the model plus its one-line text under ``"text"``."""
+    """``to_dict()`` of the model plus its one-line text under ``"text"``.
+
+    A model without ``to_dict`` (an identified implicit transfer function)
+    gives its text only.
+    """
+    if not hasattr(model, "to_dict"):
+        return {"text": model_text(model)}
     return {"text": model_text(model), **model.to_dict()}
 
 
