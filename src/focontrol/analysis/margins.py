@@ -127,6 +127,10 @@ def _gain_crossings(g: FOTF, w: FloatArray, H: ComplexArray) -> FloatArray:
     return _solve_brackets(f_gain, w, _sign_changes(np.log(np.abs(H))))
 
 
+#: Largest w_end * T reached by growing the window (x4 per pass); beyond,
+#: the next pass searches up to the full ``hi`` directly.
+_MAX_GROWTH = 64_000.0
+
 #: Safety factor on the sampled sup of |R(j w)| (the samples resolve the
 #: phase to pi/4 and the log-gain to 1 between neighbours).
 _ENVELOPE_SAFETY = 2.0
@@ -161,7 +165,8 @@ def _crossings_io_delay(
     from a log grid of R over its whole analysis range. The phase turns by
     T per rad/s for ever, so phase crossovers and |1+L| minima repeat every
     ~2 pi/T; they are searched on [lo, w_end], w_end = 1000/T first and
-    multiplied by 4 (up to ``hi``) until the sup E of |L| beyond w_end
+    multiplied by 4 (up to 64000/T, then ``hi`` at once) until the sup E of
+    |L| beyond w_end
     (sampled sup of |R| times a safety factor, and a rigorous asymptotic
     bound beyond R's range) proves that no later crossing can be selected:
     E < 1 (no later gain crossover), the best |log gm| found is below
@@ -194,7 +199,9 @@ def _crossings_io_delay(
             best_sm = float(np.min(np.abs(1.0 + g(1j * wstab))))
             if best_gm < (-math.log(E) if E > 0 else math.inf) and best_sm < 1.0 - E:
                 break
-        w_end = min(hi, 4.0 * w_end)
+        # grow the window while it stays cheap; past ~64000/T points of the
+        # linear grid, search the whole range at once (no repeated passes)
+        w_end = min(hi, 4.0 * w_end) if 4.0 * w_end * T <= _MAX_GROWTH else hi
     return w180, _above(wc, epsw), wstab
 
 
@@ -265,8 +272,9 @@ def stability_margins(sys: Any, returnall: bool = False, epsw: float = 0.0) -> t
     1e6 (capped at 6 decades beyond the outermost break frequency). With an
     input-output delay T the phase turns for ever and the phase crossovers
     and |1+L| minima repeat every ~2 pi/T: they are listed up to
-    w_end = 1000/T, extended (x4 at a time) until a bound on |L| beyond
-    w_end (the sampled sup of |L|, doubled, and the rigorous asymptotic
+    w_end = 1000/T, extended (x4 at a time up to 64000/T, then at once to
+    max(1000/T, 100 w_break)) until a bound on |L| beyond w_end (the
+    sampled sup of |L|, doubled, and the rigorous asymptotic
     bound sum|b_i| w^(b_i-A) / (|a_A| - sum|a_j| w^(a_j-A)) beyond the
     sampled range) proves that no later one can be selected; the gain
     crossovers, which do not depend on T, are searched over the whole range.
