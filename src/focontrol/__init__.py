@@ -113,8 +113,10 @@ _LAZY: dict[str, tuple[str, ...]] = {
     ),
     "ident": (
         "IdentResult",
+        "ImplicitTF",
         "ModelSelection",
         "fit_fotf_frequency",
+        "fit_fotf_orders",
         "fit_fotf_time",
         "select_model",
     ),
@@ -205,8 +207,10 @@ if TYPE_CHECKING:
     )
     from .ident import (
         IdentResult,
+        ImplicitTF,
         ModelSelection,
         fit_fotf_frequency,
+        fit_fotf_orders,
         fit_fotf_time,
         select_model,
     )

@@ -1,0 +1,642 @@
+"""Implicit (irrational) FO models: transfer functions given by a formula in s.
+
+Factors such as (1 + s/omega)^nu, the bounded Warburg impedance (Book eq.
+(14.19)) or the distributed-parameter piezo beam (Book eq. (14.17),
+corrected) are not ratios of pseudo-polynomials. :class:`ImplicitTF` wraps
+such a function G(s) so that it behaves like an FOTF where that makes sense:
+it is evaluated (``G(s)``, ``frequency_response``), combined with FOTFs and
+scalars (``* / + -``), plotted (``to_frd`` for python-control's plots,
+``bode_plot``), fitted or approximated by a commensurate FOTF
+(:meth:`ImplicitTF.fit`, :func:`focontrol.ident.fit_fotf_frequency`), and
+has step and impulse responses by numerical Laplace inversion (fixed
+Talbot contour, :mod:`focontrol.ident.talbot`).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from .._errors import AccuracyWarning
+from .._typing import ArrayLike, ComplexArray, FloatArray
+from .._validation import as_float_array, check_int, check_real
+from ..lti import FOTF
+from . import talbot
+from ._result import IdentResult
+
+__all__ = [
+    "ImplicitTF",
+    "binomial_factor",
+    "bounded_warburg",
+    "piezo_beam_tf",
+    "rc_line_impedance",
+]
+
+TransferFunc = Callable[[ComplexArray], ComplexArray]
+
+
+class ImplicitTF:
+    """SISO transfer function given by a vectorized function of s.
+
+    Parameters
+    ----------
+    func : callable
+        ``func(s)`` for a complex ndarray s returns G(s), same shape
+        (principal branches for fractional powers).
+    name : str, default "G(s)"
+        Text shown by ``repr``.
+
+    Returns
+    -------
+    ImplicitTF
+        The model (immutable).
+
+    Raises
+    ------
+    TypeError
+        If ``func`` is not callable or ``name`` not a string.
+
+    Notes
+    -----
+    Time responses invert F(s) = G(s)/s (step) or G(s) (impulse) on the
+    fixed Talbot contour with M nodes (default 20): about 1e-12 relative
+    accuracy when the singularities of G lie on or near the negative real
+    axis; poles with large imaginary parts (lightly damped modes with
+    |Im p| t > M pi / 5) are outside the contour and give wrong values, which
+    the built-in check (the same inversion with M + 6 nodes) detects and
+    reports by an AccuracyWarning. Cost O(M N) evaluations of G for N
+    times.
+
+    References
+    ----------
+    Book §14.5, eqs. (14.17)-(14.19); J. Abate, P.P. Valkó, Int. J. Numer.
+    Meth. Eng. 60 (2004) 979-993 (fixed Talbot).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> G = binomial_factor(1.0, -0.5)
+    >>> round(float(G(0.0).real), 12)
+    1.0
+    """
+
+    __slots__ = ("_func", "_name")
+
+    __array_ufunc__ = None
+
+    _func: TransferFunc
+    _name: str
+
+    def __init__(self, func: TransferFunc, name: str = "G(s)") -> None:
+        if not callable(func):
+            raise TypeError(f"func must be callable, got {type(func).__name__}")
+        if not isinstance(name, str):
+            raise TypeError(f"name must be a str, got {type(name).__name__}")
+        object.__setattr__(self, "_func", func)
+        object.__setattr__(self, "_name", name)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("ImplicitTF is immutable")
+
+    @property
+    def name(self) -> str:
+        """The text shown by repr."""
+        return self._name
+
+    def __repr__(self) -> str:
+        return f"ImplicitTF({self._name})"
+
+    def __call__(self, s: ArrayLike | complex) -> Any:
+        arr = np.asarray(s, dtype=complex)
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            out = np.asarray(self._func(arr.ravel()), dtype=complex).reshape(arr.shape)
+        return complex(out) if arr.ndim == 0 else out
+
+    def frequency_response(self, omega: ArrayLike) -> ComplexArray:
+        """G(j omega) at the frequencies omega (rad/s)."""
+        w = as_float_array("omega", omega, ndim=None)
+        out: ComplexArray = np.asarray(self(1j * w), dtype=complex)
+        return out
+
+    # -------------------------------------------------------------- algebra
+    @staticmethod
+    def _as_func(other: object) -> TransferFunc | None:
+        if isinstance(other, ImplicitTF):
+            return other._func
+        if isinstance(other, FOTF):
+            g = other
+            return lambda s: np.asarray(g(s), dtype=complex)
+        if isinstance(other, (int, float, np.integer, np.floating)) and not isinstance(other, bool):
+            c = float(other)
+            return lambda s: np.full(s.shape, c, dtype=complex)
+        return None
+
+    @staticmethod
+    def _label(other: object) -> str:
+        return other._name if isinstance(other, ImplicitTF) else f"({other!r})"
+
+    def _binary(self, other: object, op: str, reflected: bool) -> ImplicitTF | Any:
+        g = self._as_func(other)
+        if g is None:
+            return NotImplemented
+        f = self._func
+        a, b = (g, f) if reflected else (f, g)
+        la, lb = (self._label(other), self._name) if reflected else (self._name, self._label(other))
+        ops: dict[str, Callable[[ComplexArray], ComplexArray]] = {
+            "*": lambda s: a(s) * b(s),
+            "/": lambda s: a(s) / b(s),
+            "+": lambda s: a(s) + b(s),
+            "-": lambda s: a(s) - b(s),
+        }
+        return ImplicitTF(ops[op], f"{la} {op} {lb}")
+
+    def __mul__(self, other: object) -> Any:
+        return self._binary(other, "*", False)
+
+    def __rmul__(self, other: object) -> Any:
+        return self._binary(other, "*", True)
+
+    def __truediv__(self, other: object) -> Any:
+        return self._binary(other, "/", False)
+
+    def __rtruediv__(self, other: object) -> Any:
+        return self._binary(other, "/", True)
+
+    def __add__(self, other: object) -> Any:
+        return self._binary(other, "+", False)
+
+    def __radd__(self, other: object) -> Any:
+        return self._binary(other, "+", True)
+
+    def __sub__(self, other: object) -> Any:
+        return self._binary(other, "-", False)
+
+    def __rsub__(self, other: object) -> Any:
+        return self._binary(other, "-", True)
+
+    def __neg__(self) -> ImplicitTF:
+        f = self._func
+        return ImplicitTF(lambda s: -f(s), f"-({self._name})")
+
+    def feedback(self, other: Any = 1, sign: int = -1) -> ImplicitTF:
+        """Closed loop G / (1 - sign G H) (negative feedback by default).
+
+        Parameters
+        ----------
+        other : ImplicitTF, FOTF or float, default 1
+            Feedback path H.
+        sign : {-1, 1}, default -1
+            Feedback sign.
+
+        Returns
+        -------
+        ImplicitTF
+            The closed loop.
+
+        Raises
+        ------
+        TypeError
+            If ``other`` is not a model or a number.
+        ValueError
+            If ``sign`` is not -1 or 1.
+
+        References
+        ----------
+        Book §13.2 (``feedback``).
+        """
+        h = self._as_func(other)
+        if h is None:
+            raise TypeError(f"other must be a model or a number, got {type(other).__name__}")
+        if sign not in (-1, 1):
+            raise ValueError(f"sign must be -1 or 1, got {sign!r}")
+        f = self._func
+        sg = float(sign)
+        return ImplicitTF(lambda s: f(s) / (1.0 - sg * f(s) * h(s)), f"feedback({self._name})")
+
+    # ------------------------------------------------------------- plotting
+    def to_frd(self, omega: ArrayLike) -> Any:
+        """python-control FrequencyResponseData at omega (for its plots and margins).
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies in rad/s, > 0.
+
+        Returns
+        -------
+        control.FrequencyResponseData
+            The sampled response.
+
+        Raises
+        ------
+        ValueError
+            If omega is not finite and positive.
+
+        References
+        ----------
+        python-control 0.10, ``FrequencyResponseData``.
+        """
+        import control
+
+        w = as_float_array("omega", omega)
+        if np.any(w <= 0):
+            raise ValueError(f"omega must be > 0, got min {float(np.min(w)):g}")
+        return control.FrequencyResponseData(self.frequency_response(w), w, name=self._name)
+
+    def bode_plot(self, omega: ArrayLike) -> Any:
+        """Bode plot through python-control (magnitude in dB, phase in degrees).
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies in rad/s, > 0.
+
+        Returns
+        -------
+        control.ControlPlot
+            python-control's plot object.
+
+        Raises
+        ------
+        ValueError
+            If omega is not finite and positive.
+
+        References
+        ----------
+        python-control 0.10, ``bode_plot``.
+        """
+        import control
+
+        return control.bode_plot(self.to_frd(omega), dB=True, deg=True)
+
+    # --------------------------------------------------------------- fitting
+    def fit(
+        self, omega: ArrayLike, *, q: float | None, n: int, m: int | None = None
+    ) -> IdentResult:
+        """Commensurate FOTF approximation by :func:`fit_fotf_frequency` (SK, relative error).
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies in rad/s, > 0.
+        q : float or None
+            Base order (None: estimated).
+        n, m : int
+            Numerator and denominator degrees in s^q (m defaults to n).
+
+        Returns
+        -------
+        IdentResult
+            The fit; ``model`` is the FOTF.
+
+        Raises
+        ------
+        ValueError
+            As :func:`fit_fotf_frequency`, or if G is not finite and
+            non-zero at omega.
+
+        References
+        ----------
+        Book §14.4 (rational approximations of the beam in s^0.5, s, s^2).
+        """
+        from .frequency import fit_fotf_frequency
+
+        w = as_float_array("omega", omega)
+        h = self.frequency_response(w)
+        if not np.all(np.isfinite(h)) or np.any(h == 0):
+            raise ValueError(f"{self!r} is not finite and non-zero at every omega")
+        return fit_fotf_frequency(w, h, q=q, n=n, m=m, weights=1.0 / np.abs(h) ** 2)
+
+    # ---------------------------------------------------------- time domain
+    def _invert(self, t: Any, kind: str, nodes: int | None) -> tuple[FloatArray, FloatArray]:
+        tt = as_float_array("t", t)
+        if np.any(tt < 0) or np.any(np.diff(tt) <= 0):
+            raise ValueError("t must be increasing and >= 0")
+        m = talbot.default_nodes() if nodes is None else check_int("nodes", nodes, ge=8, le=40)
+        f = self._func
+        if kind == "step":
+
+            def F(s: ComplexArray) -> ComplexArray:
+                return np.asarray(f(s) / s, dtype=complex)
+
+            at0 = math.nan  # initial value G(inf), at the largest s where G is finite
+            for big in (1e30, 1e20, 1e12):
+                v = complex(self(big)).real
+                if math.isfinite(v):
+                    at0 = v
+                    break
+        else:
+
+            def F(s: ComplexArray) -> ComplexArray:
+                return np.asarray(f(s), dtype=complex)
+
+            at0 = math.nan
+        pos = tt > 0
+        y = np.empty_like(tt)
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            y1 = talbot.talbot_inverse(F, tt[pos], m)
+            y2 = talbot.talbot_inverse(F, tt[pos], m + 6)
+        y[pos] = y1
+        y[~pos] = at0
+        scale = float(np.max(np.abs(y1))) if y1.size else 1.0
+        err = float(np.max(np.abs(y1 - y2))) if y1.size else 0.0
+        if not np.all(np.isfinite(y1)) or err > 1e-6 * max(scale, 1e-300):
+            warnings.warn(
+                f"{kind} response of {self!r}: the Talbot inversion with {m} and {m + 6} "
+                f"nodes differs by {err:.3g} (scale {scale:.3g}); G probably has "
+                "singularities outside the contour (lightly damped poles): the values are "
+                "not reliable",
+                AccuracyWarning,
+                stacklevel=3,
+            )
+        return tt, y
+
+    def step_response(self, t: ArrayLike, *, nodes: int | None = None) -> Any:
+        """Step response by numerical Laplace inversion of G(s)/s.
+
+        Parameters
+        ----------
+        t : array_like
+            Increasing times >= 0 (any spacing); y(0) is G(inf), the initial
+            value.
+        nodes : int, optional
+            Talbot nodes M, 8..40 (default 20).
+
+        Returns
+        -------
+        control.TimeResponseData
+            ``time``, ``outputs`` (N,), unit-step ``inputs``.
+
+        Raises
+        ------
+        ValueError
+            If t is not increasing and >= 0 or nodes is out of range.
+
+        Warns
+        -----
+        AccuracyWarning
+            If the inversion with M + 6 nodes differs by more than 1e-6 of
+            the response's scale.
+
+        Notes
+        -----
+        About 1e-12 relative accuracy for singularities near the negative
+        real axis (2e-13 for (1 + s)^-0.5 against the incomplete gamma
+        function). O(M N) evaluations of G.
+
+        References
+        ----------
+        Abate and Valkó (2004), fixed Talbot; Book §14.5.
+        """
+        import control
+
+        tt, y = self._invert(t, "step", nodes)
+        return control.TimeResponseData(tt, y, inputs=np.ones_like(tt), issiso=True)
+
+    def impulse_response(self, t: ArrayLike, *, nodes: int | None = None) -> Any:
+        """Impulse response by numerical Laplace inversion of G(s).
+
+        Parameters
+        ----------
+        t : array_like
+            Increasing times > 0 (a value at t = 0 is NaN: the impulse
+            response of an FO model is usually singular there).
+        nodes : int, optional
+            Talbot nodes M, 8..40 (default 20).
+
+        Returns
+        -------
+        control.TimeResponseData
+            ``time`` and ``outputs`` (N,).
+
+        Raises
+        ------
+        ValueError
+            If t is not increasing and >= 0 or nodes is out of range.
+
+        Warns
+        -----
+        AccuracyWarning
+            As :meth:`step_response`.
+
+        Notes
+        -----
+        Same accuracy and cost as :meth:`step_response`.
+
+        References
+        ----------
+        Abate and Valkó (2004), fixed Talbot.
+        """
+        import control
+
+        tt, y = self._invert(t, "impulse", nodes)
+        return control.TimeResponseData(tt, y, inputs=np.zeros_like(tt), issiso=True)
+
+
+# ----------------------------------------------------------------- models
+def binomial_factor(omega: float, nu: float, gain: float = 1.0) -> ImplicitTF:
+    """The factor gain (1 + s/omega)^nu (principal branch).
+
+    Parameters
+    ----------
+    omega : float
+        Corner frequency in rad/s, > 0.
+    nu : float
+        Real exponent (nu = -0.5: the Davidson-Cole / Cole element).
+    gain : float, default 1
+        Static gain.
+
+    Returns
+    -------
+    ImplicitTF
+        The factor.
+
+    Raises
+    ------
+    ValueError
+        If omega <= 0 or a value is not finite.
+
+    Notes
+    -----
+    Its step response for nu = -a < 0 is gain P(a, omega t) (regularized
+    lower incomplete gamma); the branch cut is (-inf, -omega].
+
+    References
+    ----------
+    Book §14.1 and §14.5 (irrational FO models); Book §12 (Oustaloup-type
+    approximations of such factors).
+    """
+    w0 = check_real("omega", omega, gt=0.0)
+    v = check_real("nu", nu)
+    k = check_real("gain", gain)
+    return ImplicitTF(lambda s: k * (1.0 + s / w0) ** v, f"{k:g}*(1 + s/{w0:g})^{v:g}")
+
+
+def bounded_warburg(Rw: float, tau: float) -> ImplicitTF:
+    """Finite-length Warburg impedance Rw tanh(sqrt(tau s)) / sqrt(tau s) (Book eq. (14.19)).
+
+    Parameters
+    ----------
+    Rw : float
+        Diffusion resistance, > 0 (the DC impedance).
+    tau : float
+        Diffusion time constant in s, > 0.
+
+    Returns
+    -------
+    ImplicitTF
+        Z_w(s); even in sqrt(s), so its only singularities are poles on the
+        negative real axis at -(k - 1/2)^2 pi^2 / tau.
+
+    Raises
+    ------
+    ValueError
+        If Rw or tau is not finite and > 0.
+
+    Notes
+    -----
+    For |sqrt(tau s)| -> inf, Z_w ~ Rw / sqrt(tau s) (semi-infinite
+    Warburg); at s = 0 it is Rw (the removable singularity is handled).
+
+    References
+    ----------
+    Book §14.5, eq. (14.19).
+    """
+    r = check_real("Rw", Rw, gt=0.0)
+    tc = check_real("tau", tau, gt=0.0)
+
+    def z(s: ComplexArray) -> ComplexArray:
+        x = np.sqrt(tc * s)
+        small = np.abs(x) < 1e-4
+        safe = np.where(small, 1.0, x)
+        out = np.where(small, 1.0 - x**2 / 3.0, np.tanh(safe) / safe)
+        return np.asarray(r * out, dtype=complex)
+
+    return ImplicitTF(z, f"{r:g} tanh(sqrt({tc:g} s))/sqrt({tc:g} s)")
+
+
+def rc_line_impedance(R: float, C: float) -> FOTF:
+    """Characteristic impedance sqrt(R/C) / sqrt(s) of a uniform R-C line (Book eq. (14.18)).
+
+    Parameters
+    ----------
+    R, C : float
+        Resistance and capacitance per unit length, > 0.
+
+    Returns
+    -------
+    FOTF
+        sqrt(R/C) s^-0.5 (an FOTF: the line is a half-order integrator).
+
+    Raises
+    ------
+    ValueError
+        If R or C is not finite and > 0.
+
+    Notes
+    -----
+    The book prints (R/C)/sqrt(s); the square root is missing
+    (docs/errata.md E14.8).
+
+    References
+    ----------
+    Book §14.5, eq. (14.18); docs/errata.md E14.8.
+    """
+    r = check_real("R", R, gt=0.0)
+    c = check_real("C", C, gt=0.0)
+    return FOTF([math.sqrt(r / c)], [0.0], [1.0], [0.5])
+
+
+def piezo_beam_tf(
+    *,
+    rhoA: float = 0.7245,
+    EI: float = 22.2589,
+    length: float = 1.3,
+    Mt: float = 0.048,
+    Ca: float = 1.5947e-3,
+    x1: float = 8e-3,
+    x2: float = 30e-3,
+) -> ImplicitTF:
+    """Tip acceleration over piezo voltage of the clamped beam (Book eq. (14.17), corrected).
+
+    Parameters
+    ----------
+    rhoA : float, default 0.7245
+        Mass per unit length in kg/m (Table 14.1's rho is already rho A).
+    EI : float, default 22.2589
+        Bending stiffness in N m^2.
+    length : float, default 1.3
+        Beam length L in m.
+    Mt : float, default 0.048
+        Tip mass in kg (the accelerometer, Table 14.3).
+    Ca : float, default 1.5947e-3
+        Actuator constant E_a d_31 w (t_a + t_b)/2 in N m/V (Table 14.2).
+    x1, x2 : float, default 8e-3, 30e-3
+        Ends of the piezo patch in m, 0 <= x1 < x2 <= length.
+
+    Returns
+    -------
+    ImplicitTF
+        G(s) = N(s)/D(s), N = Ca beta^2 [g(x1) - g(x2)],
+        D = 2 rhoA [1 + cosh(beta L) cos(beta L)] - 2 beta Mt [cosh(beta L)
+        sin(beta L) - cos(beta L) sinh(beta L)], beta^4 = -rhoA s^2 / EI.
+
+    Raises
+    ------
+    ValueError
+        If a parameter is not finite and positive or x1, x2 are not in
+        order.
+
+    Notes
+    -----
+    g(xi) = cosh bL cos b xi + sin bL sin b xi + sinh bL sin b xi - cosh bL
+    cosh b xi + sin bL sinh b xi - cos bL cosh b xi + sinh bL sinh b xi +
+    cos bL cos b xi (b = beta). N/D does not depend on which fourth root
+    beta is taken. The model is undamped: G(j omega) is real, with poles at
+    the natural frequencies 1.672, 10.618, 30.015, 59.285, 98.638 Hz, ...;
+    |G(j 2 pi 0.1)| = 8.0026e-7 (m/s^2)/V. Its time responses oscillate
+    forever and are out of reach of the Talbot inversion (use a fitted
+    FOTF with added damping instead). Accurate while |beta L| < 300
+    (frequencies below about 1e5 rad/s); beyond, cosh overflows.
+
+    References
+    ----------
+    Book §14.4, eqs. (14.12)-(14.17) and Tables 14.1-14.3; docs/errata.md
+    E14.6, E14.7.
+    """
+    ra = check_real("rhoA", rhoA, gt=0.0)
+    ei = check_real("EI", EI, gt=0.0)
+    ln = check_real("length", length, gt=0.0)
+    mt = check_real("Mt", Mt, ge=0.0)
+    ca = check_real("Ca", Ca)
+    a1 = check_real("x1", x1, ge=0.0)
+    a2 = check_real("x2", x2, gt=a1, le=ln)
+
+    def g(b: ComplexArray, xi: float) -> ComplexArray:
+        bl, bx = b * ln, b * xi
+        return np.asarray(
+            np.cosh(bl) * np.cos(bx)
+            + np.sin(bl) * np.sin(bx)
+            + np.sinh(bl) * np.sin(bx)
+            - np.cosh(bl) * np.cosh(bx)
+            + np.sin(bl) * np.sinh(bx)
+            - np.cos(bl) * np.cosh(bx)
+            + np.sinh(bl) * np.sinh(bx)
+            + np.cos(bl) * np.cos(bx),
+            dtype=complex,
+        )
+
+    def G(s: ComplexArray) -> ComplexArray:
+        b = (-ra * s**2 / ei) ** 0.25
+        bl = b * ln
+        num = ca * b**2 * (g(b, a1) - g(b, a2))
+        den = 2.0 * ra * (1.0 + np.cosh(bl) * np.cos(bl)) - 2.0 * b * mt * (
+            np.cosh(bl) * np.sin(bl) - np.cos(bl) * np.sinh(bl)
+        )
+        return np.asarray(num / den, dtype=complex)
+
+    return ImplicitTF(G, "piezo beam (14.17)")
