@@ -192,16 +192,22 @@ def _crossings_io_delay(
         w180, wstab = _above(w180, epsw, True), _above(wstab, epsw)
         if w_end >= hi:
             break
-        E = envelope(w_end)
-        if E < 1.0 and w180.size and wstab.size:
+        # a later crossing can be selected only where E >= target
+        target = 1.0
+        if w180.size and wstab.size:
             with np.errstate(divide="ignore"):
                 best_gm = float(np.min(np.abs(np.log(np.abs(g(1j * w180))))))
             best_sm = float(np.min(np.abs(1.0 + g(1j * wstab))))
-            if best_gm < (-math.log(E) if E > 0 else math.inf) and best_sm < 1.0 - E:
-                break
-        # grow the window while it stays cheap; past ~64000/T points of the
-        # linear grid, search the whole range at once (no repeated passes)
-        w_end = min(hi, 4.0 * w_end) if 4.0 * w_end * T <= _MAX_GROWTH else hi
+            target = min(target, math.exp(-best_gm), 1.0 - best_sm)
+        else:
+            target = 0.0
+        if envelope(w_end) < target:
+            break
+        # next window: where the envelope drops below the target (x4 at
+        # least); past 64000/T, search the whole range at once
+        i = int(np.searchsorted(-sup, -target, side="right")) if beyond < target else sup.size
+        w_next = max(4.0 * w_end, float(wr[i]) if i < wr.size else hi)
+        w_end = min(hi, w_next) if w_next * T <= _MAX_GROWTH else hi
     return w180, _above(wc, epsw), wstab
 
 
