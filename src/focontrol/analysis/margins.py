@@ -165,8 +165,8 @@ def _crossings_io_delay(
     from a log grid of R over its whole analysis range. The phase turns by
     T per rad/s for ever, so phase crossovers and |1+L| minima repeat every
     ~2 pi/T; they are searched on [lo, w_end], w_end = 1000/T first and
-    multiplied by 4 (up to 64000/T, then ``hi`` at once) until the sup E of
-    |L| beyond w_end
+    then the frequency where E falls below the needed value (at least x4;
+    past 64000/T, ``hi`` at once) until the sup E of |L| beyond w_end
     (sampled sup of |R| times a safety factor, and a rigorous asymptotic
     bound beyond R's range) proves that no later crossing can be selected:
     E < 1 (no later gain crossover), the best |log gm| found is below
@@ -278,7 +278,8 @@ def stability_margins(sys: Any, returnall: bool = False, epsw: float = 0.0) -> t
     1e6 (capped at 6 decades beyond the outermost break frequency). With an
     input-output delay T the phase turns for ever and the phase crossovers
     and |1+L| minima repeat every ~2 pi/T: they are listed up to
-    w_end = 1000/T, extended (x4 at a time up to 64000/T, then at once to
+    w_end = 1000/T, extended (to where the bound below drops under what a
+    later crossing would need, at least x4; past 64000/T at once to
     max(1000/T, 100 w_break)) until a bound on |L| beyond w_end (the
     sampled sup of |L|, doubled, and the rigorous asymptotic
     bound sum|b_i| w^(b_i-A) / (|a_A| - sum|a_j| w^(a_j-A)) beyond the
