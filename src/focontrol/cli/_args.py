@@ -101,13 +101,15 @@ def add_command(
 ) -> argparse.ArgumentParser:
     """Create sub-command ``name`` with the shared options and an example epilog.
 
-    ``examples`` is shown verbatim after the option list (one command per
-    line, optionally with ``# comments``).
+    ``description`` is wrapped to 79 columns (paragraphs separated by a
+    blank line); ``examples`` is shown verbatim after the option list (one
+    command per line, optionally with ``# comments``).
     """
+    paragraphs = (textwrap.fill(" ".join(par.split()), 79) for par in description.split("\n\n"))
     p: argparse.ArgumentParser = subparsers.add_parser(
         name,
         help=help,
-        description=description,
+        description="\n\n".join(paragraphs),
         epilog="examples:\n" + textwrap.indent(textwrap.dedent(examples).strip("\n"), "  "),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
