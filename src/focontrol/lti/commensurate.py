@@ -256,14 +256,16 @@ def principal_sheet_roots(
         kmin = math.ceil((-q * math.pi - th) / (2 * math.pi)) - 1
         kmax = math.floor((q * math.pi - th) / (2 * math.pi)) + 1
         phis: list[float] = []
+        has_pi = False  # the branches are 2 pi / q apart: only arg s = pi can repeat
         for k in range(kmin, kmax + 1):
             phi = (th + 2 * math.pi * k) / q
             if abs(phi - math.pi) <= btol or (integer and abs(phi + math.pi) <= btol):
                 phi = math.pi  # on the negative real axis (arg s = pi, docs/conventions.md)
             elif abs(phi) >= math.pi - btol:
                 continue
-            if all(abs(phi - f) > btol for f in phis):
+            if phi != math.pi or not has_pi:
                 phis.append(phi)
+                has_pi = has_pi or phi == math.pi
         if r == 0:
             out.extend(0j for _ in phis)
             continue
