@@ -414,3 +414,14 @@ def test_progress_bar_when_asked_off_a_terminal(capsys) -> None:
     assert "tune optimal:" not in capsys.readouterr().err
     assert main(["--progress", *argv, "--no-progress"]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_no_tqdm_means_no_bar(monkeypatch, capsys) -> None:
+    monkeypatch.setitem(sys.modules, "tqdm", None)  # import tqdm -> ImportError
+    argv = ["tune", "optimal", "1/(s+1)^2", "--structure", "pi", "--maxfev", "3"]
+    assert main([*argv, "--progress"]) == 0
+    err = capsys.readouterr().err
+    assert err.strip() == (
+        "focontrol: note: no progress bar: tqdm is not installed "
+        "(pip install 'focontrol[progress]')"
+    )
