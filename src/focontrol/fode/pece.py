@@ -39,7 +39,11 @@ class PECE(FodeMethod):
     min(2, 1 + mu * alpha) when D^alpha y is twice continuously
     differentiable (Diethelm, Ford, Freed 2004; Garrappa 2010), so small
     alpha needs several sweeps for order 2. Conditionally stable: stiff
-    problems need a small step or an implicit method. Cost O(N log^2 N).
+    problems need a small step or an implicit method. A run whose step is
+    outside the stability region (|y| far beyond its initial scale and still
+    growing while predictor and corrector disagree by more than 5 % of it)
+    stops with ``success=False`` and says so; a genuinely growing solution
+    that the grid resolves is not affected. Cost O(N log^2 N).
     """
 
     corrector_iterations: int = 1

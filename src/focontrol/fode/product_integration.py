@@ -40,7 +40,8 @@ class PITrapz(_NewtonMethod):
     whose right-hand side behaves like t^alpha at 0, the order is 1 + alpha
     (alpha < 1). Any alpha > 0. The iteration matrix I - h^alpha a_0 J is
     kept between steps (simplified Newton) and refreshed when the iteration
-    stalls; with a user ``jac`` it is refreshed every iteration. Cost
+    stalls, from ``jac`` when given (else forward differences), so ``jac`` is
+    called a few times per run, not per step. Cost
     O(N log^2 N) for the memory plus about 2-3 evaluations of fun per step.
     """
 
