@@ -44,6 +44,9 @@ class Progress:
     delay : float
         Seconds before the bar appears (short work then shows nothing);
         0 when ``--progress`` is given explicitly.
+    counter : bool
+        With ``total=None``: count the steps (``update``) instead of showing
+        the elapsed time only.
     """
 
     def __init__(
@@ -54,6 +57,7 @@ class Progress:
         desc: str,
         unit: str = "it",
         delay: float = 0.0,
+        counter: bool = False,
     ) -> None:
         self._bar: Any = None
         if not progress_enabled(args):
@@ -70,7 +74,7 @@ class Progress:
             return
         explicit = bool(getattr(args, "progress", None))
         self._delay = 0.0 if explicit else delay
-        fmt = "{desc}: {elapsed} elapsed{postfix}" if total is None else None
+        fmt = "{desc}: {elapsed} elapsed{postfix}" if total is None and not counter else None
         self._bar = tqdm(
             total=total,
             desc=desc,

@@ -326,7 +326,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _optimal(fn: Any, head: list[Any], kw: dict[str, Any], args: argparse.Namespace) -> Any:
     total = kw.get("maxfev")
-    with Progress(args, total=total, desc="tune optimal", unit="eval") as bar:
+    with Progress(args, total=total, desc="tune optimal", unit="eval", counter=True) as bar:
 
         def callback(p: Any) -> None:
             bar.update()
