@@ -245,7 +245,8 @@ class ImplicitTF:
         w = as_float_array("omega", omega)
         if np.any(w <= 0):
             raise ValueError(f"omega must be > 0, got min {float(np.min(w)):g}")
-        return control.FrequencyResponseData(self.frequency_response(w), w, name=self._name)
+        label = self._name.replace(".", "_")  # python-control refuses dots in names
+        return control.FrequencyResponseData(self.frequency_response(w), w, name=label)
 
     def bode_plot(self, omega: ArrayLike) -> Any:
         """Bode plot through python-control (magnitude in dB, phase in degrees).
@@ -324,7 +325,7 @@ class ImplicitTF:
                 return np.asarray(f(s) / s, dtype=complex)
 
             at0 = math.nan  # initial value G(inf), at the largest s where G is finite
-            for big in (1e30, 1e20, 1e12):
+            for big in (1e150, 1e100, 1e30, 1e12):
                 v = complex(self(big)).real
                 if math.isfinite(v):
                     at0 = v
