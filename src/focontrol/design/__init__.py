@@ -26,7 +26,15 @@ from .controllers import (
     standard_form,
     tid,
 )
+from .factor_tf import FactorTF
 from .fmigo import fmigo_rule, ms_circle, tune_fmigo
+from .follc import (
+    follc,
+    follc_alpha_min,
+    follc_characteristics,
+    follc_from_point,
+    tune_follc,
+)
 from .fopd_motion import tune_fopd_motion
 from .fopi_margins import smith_predictor, tune_fopi_margins, tune_smith_predictor
 from .fopid_specs import tune_fopid_specs
@@ -34,11 +42,16 @@ from .optimal import OptimizationProgress, tune_optimal
 from .result import TuningResult
 
 __all__: list[str] = [
+    "FactorTF",
     "OptimizationProgress",
     "StandardForm",
     "TuningResult",
     "amigo",
     "fmigo_rule",
+    "follc",
+    "follc_alpha_min",
+    "follc_characteristics",
+    "follc_from_point",
     "fopd",
     "fopi",
     "fopid",
@@ -50,6 +63,7 @@ __all__: list[str] = [
     "standard_form",
     "tid",
     "tune_fmigo",
+    "tune_follc",
     "tune_fopd_motion",
     "tune_fopi_margins",
     "tune_fopid_specs",

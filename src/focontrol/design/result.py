@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..lti.fotf import FOTF
+from .factor_tf import FactorTF
 
 __all__ = ["TuningResult"]
 
@@ -34,8 +35,10 @@ class TuningResult:
 
     Attributes
     ----------
-    controller : FOTF
-        The tuned controller C(s).
+    controller : FOTF or FactorTF
+        The tuned controller C(s) (a :class:`FactorTF` for the lead-lag and
+        relay auto-tuned controllers of Book Chapters 8-9, which are real
+        powers of binomials).
     params : dict
         Its parameters, keyed by the argument names of the constructor named
         in the tuning function's docstring (``Kp``, ``Ki``, ``Kd``, ``lam``,
@@ -56,7 +59,7 @@ class TuningResult:
         What was done, or why the specifications could not be met.
     """
 
-    controller: FOTF
+    controller: FOTF | FactorTF
     params: dict[str, Any]
     achieved: dict[str, float]
     success: bool

@@ -1,0 +1,206 @@
+"""Re-measurement of a loop L = C G whose controller is a :class:`FactorTF`.
+
+The lead-lag and auto-tuned controllers of Book Chapters 8-9 are real
+powers of binomials, so the FOTF tools (which work on pseudo-polynomials)
+do not apply to the loop. The same quantities as
+:func:`focontrol.design._specs.measure_loop` are measured here on the exact
+response: gain and phase crossovers by bracketing on a dense logarithmic
+grid and Brent root finding on the exact (continuous) phase and gain,
+margins from them, the flatness d arg L / d ln omega from the exact
+logarithmic derivative, Ms and Mt by the band-maximum search of ``_specs``,
+and closed-loop stability by the Nyquist criterion (argument principle on
+the imaginary axis, with the integrator indentation and the plant's
+right-half-plane poles counted by :func:`focontrol.analysis.stability`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+import scipy.optimize as sopt
+
+from .._errors import NumericalError
+from .._typing import FloatArray
+from ..lti.fotf import FOTF, _asymptote_at_zero
+from ._specs import band_max_db, flatness, max_delay
+from .factor_tf import FactorTF
+
+__all__: list[str] = []
+
+
+def loop_phase(L: FactorTF, w: FloatArray) -> FloatArray:
+    """Continuous phase of L(j w) (rad), anchored at the w -> 0 asymptote."""
+    from ..analysis.frequency import _exact_phase
+
+    ph = np.asarray(L.factor_phase(w), dtype=float)
+    if L.rest is not None:
+        ph = ph + _exact_phase(L.rest, np.asarray(w, dtype=float))
+    return ph
+
+
+def low_frequency(L: FactorTF) -> tuple[float, float]:
+    """(n, k0) with L(s) ~ k0 s^(-n) as s -> 0."""
+    n, k0 = L.low_frequency()
+    if L.rest is not None:
+        cn, an = _asymptote_at_zero(L.rest.num)
+        cd, ad = _asymptote_at_zero(L.rest.den)
+        n += ad - an
+        k0 *= cn / cd
+    return n, k0
+
+
+def _grid(L: FactorTF, wref: float, lo: float = 1e-6, hi: float = 1e6) -> FloatArray:
+    w = wref * np.logspace(math.log10(lo), math.log10(hi), int(200 * math.log10(hi / lo)) + 1)
+    tau = max_delay(L.rest) if L.rest is not None else 0.0
+    if tau > 0:
+        dw = math.pi / (8.0 * tau)
+        n = min(int(100 * wref / dw), 20000)
+        if n > 1:
+            w = np.union1d(w, np.linspace(dw, n * dw, n))
+    return np.asarray(w, dtype=float)
+
+
+def _root(f: Callable[[float], float], a: float, b: float) -> float:
+    """Brent root on [a, b]; the better end point when rounding hides the sign change."""
+    fa, fb = f(a), f(b)
+    if fa == 0.0 or fb == 0.0 or fa * fb > 0:
+        return a if abs(fa) <= abs(fb) else b
+    return float(sopt.brentq(f, a, b, xtol=1e-14 * a, rtol=1e-15))
+
+
+def crossovers(L: FactorTF, wref: float) -> tuple[FloatArray, FloatArray]:
+    """(gain crossovers, phase crossovers) in rad/s, ascending."""
+    w = _grid(L, wref)
+    H = L(1j * w)
+    with np.errstate(divide="ignore"):
+        lg = np.log(np.abs(H))
+    ph = loop_phase(L, w)
+
+    def lgf(x: float) -> float:
+        return float(np.log(abs(complex(L(1j * x)))))
+
+    wg = []
+    pos = lg > 0
+    for i in np.flatnonzero(pos[:-1] != pos[1:]):
+        wg.append(_root(lgf, float(w[i]), float(w[i + 1])))
+    q = (ph + math.pi) / (2 * math.pi)
+    fq = np.floor(q)
+    wp = []
+    for i in np.flatnonzero(fq[:-1] != fq[1:]):
+        if max(lg[i], lg[i + 1]) < math.log(1e-4):
+            continue
+        level = max(fq[i], fq[i + 1])
+
+        def pf(x: float, lv: float = float(level)) -> float:
+            return float(loop_phase(L, np.array([x]))[0] + math.pi - 2 * math.pi * lv)
+
+        wp.append(_root(pf, float(w[i]), float(w[i + 1])))
+    return np.asarray(wg, dtype=float), np.asarray(wp, dtype=float)
+
+
+def nyquist_unstable(L: FactorTF, wref: float) -> float:
+    """Number of closed-loop poles of 1/(1 + L) in Re s > 0 (Nyquist).
+
+    Z = P - Delta/(2 pi), Delta the change of arg(1 + L) along the
+    clockwise D-contour: twice the change over j(0+, inf), minus n pi for
+    the indentation around an s^-n integrator. P counts the plant's poles in
+    Re s > 0 (the factors have none). NaN if the count is not an integer
+    to 0.05 (a closed-loop pole on the axis).
+    """
+    from ..analysis import stability
+
+    n, _k0 = low_frequency(L)
+    P = 0.0
+    if L.rest is not None:
+        rep = stability(L.rest)
+        P = float(rep.n_unstable)
+        if not math.isfinite(P):
+            return math.nan
+    eps = wref * 1e-8
+    if n > 0:
+        for _ in range(40):
+            if abs(complex(L(1j * eps))) > 1e6:
+                break
+            eps /= 10.0
+    top = wref * 1e8
+    w = np.geomspace(eps, top, int(200 * math.log10(top / eps)) + 1)
+    w = np.union1d(w, _grid(L, wref))
+    w = w[w >= eps]
+    F = 1.0 + L(1j * w)
+    for _ in range(12):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            d = np.abs(np.angle(F[1:] / F[:-1]))
+        bad = (d > math.pi / 8) & (w[1:] > w[:-1] * (1 + 1e-12))
+        if not np.any(bad):
+            break
+        mid = np.sqrt(w[:-1][bad] * w[1:][bad])
+        w = np.concatenate([w, mid])
+        F = np.concatenate([F, 1.0 + L(1j * mid)])
+        idx = np.argsort(w)
+        w, F = w[idx], F[idx]
+    if not np.all(np.isfinite(F)) or np.any(F == 0):
+        return math.nan
+    ph = np.unwrap(np.angle(F))
+    delta = 2.0 * float(ph[-1] - ph[0]) - (n * math.pi if n > 0 else 0.0)
+    z = P - delta / (2 * math.pi)
+    if abs(z - round(z)) > 0.05:
+        return math.nan
+    return float(round(z))
+
+
+def measure_factor_loop(L: FactorTF, wc: float | None = None) -> dict[str, float]:
+    """stable, gm, pm, wcg, wcp, flatness, ms, mt of the loop L (see module docstring)."""
+    wref = wc if wc is not None else 1.0
+    wg, wp = crossovers(L, wref)
+    out: dict[str, float] = {}
+    try:
+        z = nyquist_unstable(L, wref)
+    except NumericalError:
+        z = math.nan
+    out["stable"] = bool(z == 0.0)
+    pm, wcp = math.inf, math.nan
+    if wg.size:
+        pms = (np.degrees(loop_phase(L, wg)) + 180.0 + 180.0) % 360.0 - 180.0
+        j = int(np.argmin(np.abs(pms)))
+        pm, wcp = float(pms[j]), float(wg[j])
+    gm, wcg = math.inf, math.nan
+    if wp.size:
+        gms = 1.0 / np.abs(L(1j * wp))
+        with np.errstate(divide="ignore"):
+            i = int(np.argmin(np.abs(np.log(gms))))
+        gm, wcg = float(gms[i]), float(wp[i])
+    out["gm"] = gm
+    out["pm"] = pm
+    out["wcg"] = wcg
+    out["wcp"] = wcp
+    wf = wc if wc is not None else wcp
+    if wf is not None and math.isfinite(wf):
+        fl = L.log_derivative(1j * wf).imag
+        if L.rest is not None:
+            fl += flatness(L.rest, wf)
+        out["flatness"] = float(fl)
+    else:
+        out["flatness"] = math.nan
+    if out["stable"]:
+        tau = max_delay(L.rest) if L.rest is not None else 0.0
+
+        def S(w: FloatArray) -> FloatArray:
+            return np.asarray(1.0 / (1.0 + L(1j * w)))
+
+        def T(w: FloatArray) -> FloatArray:
+            Lw = L(1j * w)
+            return np.asarray(Lw / (1.0 + Lw))
+
+        out["ms"] = 10 ** (band_max_db(S, wref * 1e-4, "above", 8.0, tau)[0] / 20.0)
+        out["mt"] = 10 ** (band_max_db(T, wref * 1e-4, "above", 8.0, tau)[0] / 20.0)
+    else:
+        out["ms"] = math.inf
+        out["mt"] = math.inf
+    return out
+
+
+def plant_low_frequency(g: FOTF) -> tuple[float, float]:
+    """(n, k) with G(s) ~ k s^(-n) as s -> 0 (n = type of the plant)."""
+    return low_frequency(FactorTF(1.0, (), g))
