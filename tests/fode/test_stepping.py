@@ -236,3 +236,23 @@ def test_pece_forced_growth_is_not_flagged() -> None:
     assert res.success, res.message
     exact = np.exp(3.0 * res.t) - 1.0
     assert np.max(np.abs(res.y[0] - exact)) / exact[-1] < 1e-3
+
+
+@pytest.mark.parametrize("alpha", [0.5, 1.0, 1.8])
+def test_pece_coarse_grid_on_a_growing_solution_is_not_flagged(alpha: float) -> None:
+    # D^alpha y = 2 y + 1 grows by itself; on h = 0.1 predictor and corrector differ by
+    # more than 5 % of |y|, but the linearization (lambda = +2) explains the growth
+    res = solve_fode(lambda t, y: 2.0 * y + 1.0, (0.0, 8.0), [0.0], alpha, h=0.1, method="pece")
+    assert res.success, res.message
+    if alpha == 1.0:  # Heun's method: relative error ~ (2h)^2 / 6 * 2 t
+        exact = (np.exp(2.0 * res.t[-1]) - 1.0) / 2.0
+        assert abs(res.y[0, -1] / exact - 1.0) < 0.3
+
+
+def test_pece_growing_oscillation_of_a_system_is_not_flagged() -> None:
+    # D^1.8 y = A y, eigenvalues of A 0.15 +- 0.99i: a genuinely growing oscillation
+    mat = np.array([[0.0, 1.0], [-1.0, 0.3]])
+    res = solve_fode(lambda t, y: mat @ y, (0.0, 10.0), [0.0, 1.0], 1.8, h=0.1, method="pece")
+    fine = solve_fode(lambda t, y: mat @ y, (0.0, 10.0), [0.0, 1.0], 1.8, h=0.001)
+    assert res.success, res.message
+    assert np.max(np.abs(fine.y)) > 100.0

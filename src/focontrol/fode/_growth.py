@@ -19,10 +19,19 @@ therefore stopped when, at a leaf end, all of the following hold:
 - |y| has grown at least ``_GROWTH`` fold over the last ``_WINDOW`` leaves;
 - predictor and corrector differ by more than ``_PC_RELATIVE`` of |y|
   (on the spurious mode of D^0.4 y = -10 y they differ by 2 to 10 times |y|,
-  on E_0.5(t^0.5) by less than 1e-4 of it).
+  on E_0.5(t^0.5) by less than 1e-4 of it);
+- the linearization does not explain the growth: the slope of f along the
+  correction v = y_c - y_p, lambda = v.(f(y_c) - f(y_p)) / v.v (the
+  eigenvalue when v is an eigenvector), is negative. D^alpha y = lambda y
+  with real lambda < 0 decays for alpha <= 2 (E_alpha(lambda t^alpha)), so
+  the growth is the method's. With lambda > 0 the solution grows by itself
+  (D^alpha y = 2 y + 1 on a coarse grid also shows large predictor-corrector
+  differences) and the run goes on.
 
-The message quotes the directional slope |f(y_c) - f(y_p)| / |y_c - y_p| of
-the right-hand side times h^alpha (the z of the linear stability analysis).
+The message quotes h^alpha * lambda, the z of the linear stability analysis.
+A system whose eigenvalues have negative real parts but still grows
+(1 < alpha < 2 and |arg lambda| < alpha pi / 2) is not detected when its
+correction has a negative slope: the check errs on the side of no alarm.
 """
 
 from __future__ import annotations
@@ -54,11 +63,14 @@ class _GrowthMonitor:
         The problem's initial scale (max |y0|, max |Taylor term|).
     h_alpha : float
         Largest h^alpha over the components.
+    alpha_max : float
+        Largest order.
     """
 
-    def __init__(self, scale: float, h_alpha: float) -> None:
+    def __init__(self, scale: float, h_alpha: float, alpha_max: float) -> None:
         self.scale = scale
         self.h_alpha = h_alpha
+        self.alpha_max = alpha_max
         self._maxima: deque[float] = deque(maxlen=_WINDOW + 1)
 
     def leaf(self, ymax: float) -> bool:
@@ -81,16 +93,24 @@ class _GrowthMonitor:
         and ``fp``/``fc`` the right-hand side there.
         """
         ymax = self._maxima[-1]
-        diff = float(np.max(np.abs(yc - yp)))
+        v = np.ravel(yc - yp)
+        diff = float(np.max(np.abs(v)))
         if not diff > _PC_RELATIVE * ymax:
             return None
-        slope = float(np.max(np.abs(fc - fp))) / diff
+        # slope of f along the correction (the Rayleigh quotient v.J v / v.v): a
+        # linearization D^alpha y = lambda y with real lambda grows only when
+        # lambda > 0 (or alpha > 2), so growth with lambda < 0 is the method's
+        u = v / diff  # scaled: no overflow near the end of the float range
+        slope = float(np.dot(u, np.ravel(fc - fp) / diff) / np.dot(u, u))
+        if slope >= 0.0 or self.alpha_max > 2.0:
+            return None
         grown = ymax / self._maxima[0]
         steps = (len(self._maxima) - 1) * _BLOCK
         return (
             f"the solution grew to |y| = {ymax:.3g} ({grown:.3g}x over the last "
             f"{steps} steps, {ymax / self.scale:.3g}x its initial scale) while "
             f"predictor and corrector differ by {diff / ymax:.0%} of it: the step is "
-            f"outside the stability region of the explicit method (h^alpha*|df/dy| ~ "
-            f"{self.h_alpha * slope:.3g}); use a smaller h or the implicit method 'pi-trapz'"
+            f"outside the stability region of the explicit method (h^alpha*df/dy ~ "
+            f"{self.h_alpha * slope:.3g}, a decaying linearization); use a smaller h or the "
+            "implicit method 'pi-trapz'"
         )

@@ -55,7 +55,10 @@ def _stop(prob: _Problem, y: FloatArray, n: int, message: str) -> _Outcome:
 
 def _monitor(prob: _Problem) -> _GrowthMonitor:
     scale = float(np.max(np.abs(prob.taylor()))) if prob.size else 0.0
-    return _GrowthMonitor(max(scale, float(np.max(np.abs(prob.y0)))), float(np.max(prob.h_alpha)))
+    return _GrowthMonitor(
+        max(scale, float(np.max(np.abs(prob.y0)))), float(np.max(prob.h_alpha)),
+        float(np.max(prob.alpha)),
+    )
 
 
 # --- predictor-corrector -------------------------------------------------------
