@@ -12,11 +12,19 @@ coeff = st.one_of(
     st.floats(-10.0, -0.1),
     st.sampled_from([1.0, -1.0, 2.0, 0.5, 3.0]),
 )
+# Orders and delays are rounded to 1e-6 so that two of them are either equal
+# or far apart compared with ORDER_TOL (1e-10), within which FPoly merges
+# terms by design; near-equal pairs such as 0 and 1e-10 made the pointwise
+# identities fail by the merge error, not by a defect.
 order = st.one_of(
     st.integers(0, 30).map(lambda k: k / 10.0),
-    st.floats(0.0, 3.0, allow_nan=False),
+    st.floats(0.0, 3.0, allow_nan=False).map(lambda a: round(a, 6)),
 )
-delay = st.one_of(st.just(0.0), st.floats(0.0, 2.0), st.sampled_from([0.5, 0.1, 1.0]))
+delay = st.one_of(
+    st.just(0.0),
+    st.floats(0.0, 2.0).map(lambda d: round(d, 6)),
+    st.sampled_from([0.5, 0.1, 1.0]),
+)
 
 
 @st.composite
