@@ -89,6 +89,7 @@ def test_fit_fmigo_rule_recovers_the_printed_constants() -> None:
         "error": None,
     })  # fmt: skip
     fit = foc.sweep.fit_fmigo_rule(rows)
+    assert fit.normalize == "T"
     for k, v in p.items():
         assert fit.constants[k] == pytest.approx(v, rel=1e-6), k
     assert fit.printed_kp_rms < 1e-12 and fit.kp_rms < 1e-8 and fit.n == 13
@@ -99,6 +100,10 @@ def test_fit_fmigo_rule_recovers_the_printed_constants() -> None:
     assert fit.relative_change["a"] == pytest.approx(0.1, rel=1e-5)
     with pytest.raises(ValueError, match="at least 5 successful"):
         foc.sweep.fit_fmigo_rule(rows.iloc[:4])
+    with pytest.raises(ValueError, match="lacks the columns"):
+        foc.sweep.fit_fmigo_rule(rows, normalize="T^lam")
+    with pytest.raises(ValueError, match="normalize must be one of"):
+        foc.sweep.fit_fmigo_rule(rows, normalize="L")
 
 
 def test_fmigo_study_runs_and_rejects_bad_grid() -> None:
@@ -156,3 +161,12 @@ def test_robustness_study_rejects_bad_input() -> None:
     with pytest.raises(ValueError, match="has no parameter 'Kp'"):
         foc.sweep.fopid_robustness_study(foc.sweep.monte_carlo({"Kp": (1, 2)}, 2),
                                          progress=False)  # fmt: skip
+
+
+def test_fmigo_integral_time_scales_as_l_to_lam_minus_1() -> None:
+    # Ti = Kp/Ki of Kp + Ki s^-lam has units s^lam: Ti/T^lam is scale free, Ti/T is not
+    a = fmigo_point(0.6, 1.0, lam=1.2)
+    b = fmigo_point(0.6, 10.0, lam=1.2)
+    assert b["kp_norm"] == pytest.approx(a["kp_norm"], rel=1e-6)
+    assert b["ti_scaled"] == pytest.approx(a["ti_scaled"], rel=1e-6)
+    assert b["ti_norm"] == pytest.approx(a["ti_norm"] * 10**0.2, rel=1e-6)

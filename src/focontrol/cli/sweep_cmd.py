@@ -112,6 +112,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     fmigo.add_argument("--ms", type=positive_float, default=1.4, help="Ms bound (default 1.4)")
     fmigo.add_argument("--lam", type=positive_float, default=None,
                        help="fixed order (default: scan 0.1..1.9, best ISE)")  # fmt: skip
+    fmigo.add_argument("--normalize", choices=("T", "T^lam"), default="T",
+                       help="fit Ti/T as printed (default) or the scale-free Ti/T^lam")  # fmt: skip
     _sweep_options(fmigo)
 
     rob = studies.add_parser(
@@ -219,15 +221,16 @@ def _fmigo(fs: Any, args: argparse.Namespace) -> int:
     grid = _grid({"tau": args.tau, "L": args.dead})
     df = fs.fmigo_rule_study(grid, ms=args.ms, lam=args.lam, **_common(args))
     _table_out(df, args.csv)
-    fit = fs.fit_fmigo_rule(df)
+    fit = fs.fit_fmigo_rule(df, normalize=args.normalize)
     if args.json:
         emit({**_counts(df), "constants": fit.constants, "printed": fit.printed,
               "relative_change": fit.relative_change, "kp_rms": fit.kp_rms,
               "ti_rms": fit.ti_rms, "printed_kp_rms": fit.printed_kp_rms,
-              "printed_ti_rms": fit.printed_ti_rms, "n": fit.n})  # fmt: skip
+              "printed_ti_rms": fit.printed_ti_rms, "n": fit.n,
+              "normalize": fit.normalize})  # fmt: skip
         return 0
     print(f"rule (5.27) refitted to {fit.n} F-MIGO designs (Ms = {args.ms:g}):")
-    print("  K Kp = a/(tau + b),  Ti/T = c/(tau^2 + d tau + e)")
+    print(f"  K Kp = a/(tau + b),  Ti/{args.normalize} = c/(tau^2 + d tau + e)")
     print(f"  {'':>3} {'printed':>12} {'refit':>12} {'change':>9}")
     for k, v in fit.printed.items():
         print(f"  {k:>3} {v:12.6g} {fit.constants[k]:12.6g} {fit.relative_change[k]:+9.1%}")

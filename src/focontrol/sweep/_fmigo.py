@@ -60,7 +60,8 @@ def fmigo_point(
     -------
     dict
         ``T``, the optimum ``lam``, ``Kp``, ``Ki``, ``Ti`` = Kp/Ki, the
-        normalized ``kp_norm`` = K Kp and ``ti_norm`` = Ti/T, ``ise``,
+        normalized ``kp_norm`` = K Kp, ``ti_norm`` = Ti/T (the book's
+        normalization) and ``ti_scaled`` = Ti/T^lam, ``ise``,
         ``ms_achieved``, ``success``; and the rule (5.27) at the same tau:
         ``lam_rule``, ``kp_rule``, ``ti_rule`` (normalized).
 
@@ -94,6 +95,7 @@ def fmigo_point(
         "Ti": ti,
         "kp_norm": kp,
         "ti_norm": ti / T,
+        "ti_scaled": ti / T**lam,
         "ise": float(r.achieved.get("ise", math.nan)),
         "ms_achieved": float(r.achieved.get("ms", math.nan)),
         "success": bool(r.success),
@@ -122,6 +124,8 @@ class FmigoFit:
         The same for the printed constants.
     n : int
         Number of plants used (successful tunings).
+    normalize : str
+        "T" (Ti/T, as printed) or "T^lam" (Ti/T^lam).
     taus : tuple of float
         Their tau values.
     """
@@ -134,6 +138,7 @@ class FmigoFit:
     printed_kp_rms: float
     printed_ti_rms: float
     n: int
+    normalize: str
     taus: tuple[float, ...] = field(repr=False)
 
 
@@ -149,15 +154,19 @@ def _rel_rms(model: Any, y: Any) -> float:
     return float(np.sqrt(np.mean(((model - y) / y) ** 2)))
 
 
-def fit_fmigo_rule(table: Any) -> FmigoFit:
+def fit_fmigo_rule(table: Any, *, normalize: str = "T") -> FmigoFit:
     """Refit the constants of the F-MIGO rule (5.27) to tuned gains.
 
     Parameters
     ----------
     table : pandas.DataFrame
-        Rows with ``tau``, ``kp_norm`` (K Kp) and ``ti_norm`` (Ti/T), e.g.
-        from :func:`fmigo_rule_study`; rows with an error or
-        ``success`` False are left out.
+        Rows with ``tau``, ``kp_norm`` (K Kp) and ``ti_norm`` (Ti/T) or
+        ``ti_scaled`` (Ti/T^lam), e.g. from :func:`fmigo_rule_study`; rows
+        with an error or ``success`` False are left out.
+    normalize : {"T", "T^lam"}, default "T"
+        Integral time of the fit: Ti/T as printed in (5.27), or Ti/T^lam,
+        the dimensionless form for a fractional integrator (Ki s^-lam has
+        Ti = Kp/Ki in s^lam), which depends on tau only.
 
     Returns
     -------
@@ -187,8 +196,11 @@ def fit_fmigo_rule(table: Any) -> FmigoFit:
     from scipy.optimize import curve_fit
 
     from .._errors import NumericalError
+    from .._validation import check_option
 
-    missing = [c for c in ("tau", "kp_norm", "ti_norm") if c not in table.columns]
+    how = check_option("normalize", normalize, ("T", "T^lam"))
+    ti_col = "ti_norm" if how == "T" else "ti_scaled"
+    missing = [c for c in ("tau", "kp_norm", ti_col) if c not in table.columns]
     if missing:
         errors = list(table["error"].dropna()) if "error" in table.columns else []
         why = f"; first error: {errors[0]}" if errors else ""
@@ -200,7 +212,7 @@ def fit_fmigo_rule(table: Any) -> FmigoFit:
         ok &= table["success"].fillna(False).astype(bool).to_numpy()
     tau = np.asarray(table["tau"], dtype=float)[ok]
     kp = np.asarray(table["kp_norm"], dtype=float)[ok]
-    ti = np.asarray(table["ti_norm"], dtype=float)[ok]
+    ti = np.asarray(table[ti_col], dtype=float)[ok]
     good = np.isfinite(tau) & np.isfinite(kp) & np.isfinite(ti) & (kp > 0) & (ti > 0)
     tau, kp, ti = tau[good], kp[good], ti[good]
     if tau.size < 5:
@@ -222,6 +234,7 @@ def fit_fmigo_rule(table: Any) -> FmigoFit:
         printed_kp_rms=_rel_rms(_kp_model(tau, p["a"], p["b"]), kp),
         printed_ti_rms=_rel_rms(_ti_model(tau, p["c"], p["d"], p["e"]), ti),
         n=int(tau.size),
+        normalize=how,
         taus=tuple(float(x) for x in tau),
     )
 
@@ -268,9 +281,12 @@ def fmigo_rule_study(
     Notes
     -----
     A tuning scans 19 orders (about 2-8 s per plant on a loaded 2-core
-    machine; ``lam`` fixed: 0.1-0.5 s). The normalized
-    gains depend on tau only (time scaling), so the three L types of the
-    book give the same K Kp and Ti/T up to the optimizer's tolerance.
+    machine; ``lam`` fixed: 0.1-0.5 s). Time scaling: K Kp and Ti/T^lam
+    depend on tau only, so the three L types of the book give the same
+    values; Ti/T, the book's normalization, does so only for lam = 1
+    (it scales as L^(lam - 1)), so the T-scaled form of (5.27) cannot fit
+    the three L types at once for fractional orders
+    (``fit_fmigo_rule(table, normalize="T^lam")`` fits the consistent form).
 
     References
     ----------
