@@ -116,6 +116,12 @@ _TUNE_CASES = {
         {"structure": "pi", "criterion": "ise", "tfinal": 20.0, "dt": 0.02,
          "input": "disturbance", "x0": [1.0, 0.5], "u_limits": (-2.0, 2.0), "maxfev": 9},
     ),
+    "follc": (
+        ["P", "--kss", "10", "--wc", "5", "--pm", "50", "--alpha", "flat", "--lag", "literal",
+         "--alpha-max", "1.5", "--x-min", "0.001"],
+        {"Kss": 10.0, "wc": 5.0, "pm": 50.0, "alpha": "flat", "lag": "literal",
+         "alpha_max": 1.5, "x_min": 0.001},
+    ),
     "ziegler-nichols": (
         ["1", "2", "3", "--structure", "pid", "--method", "step"],
         {"structure": "pid", "method": "step"},

@@ -83,6 +83,11 @@ def _pair(flag: str, kwarg: str, help_: str, names: tuple[str, str]) -> _Opt:
 
 _STRUCT = "controller structure: {}"
 
+
+def _number_or_flat(text: str) -> float | str:
+    return "flat" if text.strip().lower() == "flat" else number(text)
+
+
 #: sub-command name -> tuning method
 METHODS: dict[str, TuneMethod] = {
     "fmigo": TuneMethod(
@@ -175,6 +180,27 @@ METHODS: dict[str, TuneMethod] = {
             _Opt("--maxfev", "maxfev", "budget of cost evaluations", type=positive_int),
         ),
         '"1/(s+1)^5" --structure pid --maxfev 300',
+    ),
+    "follc": TuneMethod(
+        "tune_follc",
+        "model",
+        "FO lead or lag compensator from error constant, crossover and margin (Book Ch. 8)",
+        (
+            _Opt("--kss", "Kss", "error constant lim s^n C(s) G(s) (Kp, Kv, Ka)", required=True),
+            _wc(),
+            _pm(),
+            _Opt(
+                "--alpha",
+                "alpha",
+                "order |alpha| in (0, 4], or 'flat' (default: the order of least "
+                "high-frequency gain)",
+                type=_number_or_flat,
+            ),
+            _Opt("--lag", "lag", "lag design: inverse (default) or literal", type=str),
+            _Opt("--alpha-max", "alpha_max", "largest order searched (default 2)"),
+            _Opt("--x-min", "x_min", "smallest admissible x, in (0, 1) (default 1e-4)"),
+        ),
+        '"2/(s*(0.5s+1))" --kss 10 --wc 5 --pm 50',
     ),
     "ziegler-nichols": TuneMethod(
         "ziegler_nichols",
