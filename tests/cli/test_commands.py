@@ -254,6 +254,8 @@ def test_bad_input_one_line_exit_2(runs) -> None:
 def test_every_tuning_method_has_a_command() -> None:
     names = {m.function for m in METHODS.values()}
     tuning = {
-        n for n in focontrol.design.__all__ if n.startswith("tune_") or n.endswith("_rule")
+        n
+        for n in focontrol.design.__all__
+        if n.startswith(("tune_", "autotune_")) or n.endswith("_rule")
     } | {"ziegler_nichols", "amigo"}
     assert tuning <= names, f"no 'focontrol tune' command for {sorted(tuning - names)}"

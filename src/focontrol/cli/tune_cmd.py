@@ -12,6 +12,9 @@ K/(s(tau s + 1)) for
 re-measured on the exact loop, success and message; ``--save FILE`` stores
 the controller as ``to_dict`` JSON for the other commands. ``optimal``
 shows a progress bar (one step per cost evaluation).
+
+A new tuning function of :mod:`focontrol.design` gets an entry in
+:data:`METHODS` (a test lists the functions that have none).
 """
 
 from __future__ import annotations
