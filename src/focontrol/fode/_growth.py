@@ -29,9 +29,11 @@ therefore stopped when, at a leaf end, all of the following hold:
   differences) and the run goes on.
 
 The message quotes h^alpha * lambda, the z of the linear stability analysis.
-A system whose eigenvalues have negative real parts but still grows
-(1 < alpha < 2 and |arg lambda| < alpha pi / 2) is not detected when its
-correction has a negative slope: the check errs on the side of no alarm.
+Known limit: a system with 1 < alpha < 2 whose eigenvalues have negative real
+parts but |arg lambda| < alpha pi / 2 grows by itself; on a grid so coarse
+that predictor and corrector differ by more than 5 % of |y|, and with a
+negative slope along the correction, it would be stopped as well. A growing
+oscillation with eigenvalues of positive real part is not.
 """
 
 from __future__ import annotations
