@@ -224,3 +224,21 @@ def test_forced_argument_principle_on_huge_orders_is_bounded() -> None:
     assert rep.method == "argument-principle" and rep.n_unstable == 50000
     with pytest.raises(ValueError, match="max_roots"):
         foc.stability(foc.fotf("1/(s^1e9+1)"), method="matignon")
+
+
+def test_dense_products_of_random_lambda_roots() -> None:
+    """Dense coefficients (products of random lambda-factors): duplicates of an
+    ill-conditioned root are merged, the count is met, the roots match."""
+    rng = np.random.default_rng(5)
+    for _ in range(12):
+        q = float(rng.choice([0.3, 0.45, 0.7]))
+        n = int(rng.integers(3, 25))
+        lam = rng.uniform(-3, 1, n // 2) + 1j * rng.uniform(0, 3, n // 2)
+        lam = np.concatenate([lam, lam.conj(), rng.uniform(-3, 2, n % 2 + 1)])
+        P = np.real(np.poly(lam))
+        p = FPoly(P, np.arange(P.size - 1, -1, -1) * q)
+        if p.is_integer_order():
+            continue
+        fast = sheet_roots(p)
+        ref = principal_sheet_roots(lam, q, integer=False)
+        assert _match(fast, ref) < 1e-8 and _match(ref, fast) < 1e-8

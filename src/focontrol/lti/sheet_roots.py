@@ -416,22 +416,52 @@ def _estimate(p: FPoly) -> int:
     return n
 
 
+def _merge_noise(t: _Terms, z: ComplexArray) -> ComplexArray:
+    """Merge close points joined by a segment at the rounding level of F.
+
+    An ill-conditioned root (dense coefficients, a cluster) is only defined up
+    to the region where |F| is below its rounding error; Newton copies of it
+    land anywhere in that region.
+    """
+    if z.size < 2:
+        return z
+    F, mag = t.values(z)
+    rel = np.abs(F) / mag.real
+    keep = np.ones(z.size, dtype=bool)
+    for i in np.argsort(rel):
+        if not keep[i]:
+            continue
+        near = np.flatnonzero(keep & (np.abs(z - z[i]) <= 1e-3 * max(1.0, abs(z[i]))))
+        near = near[near != i]
+        if near.size == 0:
+            continue
+        pts = z[i] + np.linspace(0.0, 1.0, 7)[None, 1:-1] * (z[near] - z[i])[:, None]
+        Fm, mm = t.values(pts)
+        flat = np.all(np.abs(Fm) / mm.real <= 1e-9, axis=1)
+        keep[near[flat]] = False
+    return z[keep]
+
+
 def _merge_multiple(t: _Terms, z: ComplexArray) -> tuple[ComplexArray, np.ndarray]:
     """Refine multiple roots (Newton with multiplicity) and merge their copies."""
+    z = _merge_noise(t, z)
     m = _multiplicity(t, z)
     if not np.any(m > 1):
         return z, m
     z = z.copy()
     for k in np.flatnonzero(m > 1):
         zk = complex(z[k])
+        F, F1, _mag = t.values(np.array([zk]), 1)
         for _ in range(8):
-            F, F1, _mag = t.values(np.array([zk]), 1)
             if F1[0] == 0:
                 break
             step = complex(m[k] * F[0] / F1[0])
             if not abs(step) < 0.1:
                 break
-            zk -= step
+            Fn, F1n, _mag = t.values(np.array([zk - step]), 1)
+            if not abs(Fn[0]) < abs(F[0]):
+                break  # at the rounding level of F: keep the better point
+            zk, F, F1 = zk - step, Fn, F1n
         z[k] = zk
     keep = np.ones(z.size, dtype=bool)
     for k in np.argsort(-m):
@@ -538,7 +568,10 @@ def sheet_roots(p: FPoly, *, max_roots: int = MAX_SHEET_ROOTS) -> ComplexArray:
         if int(np.sum(mult)) >= need:
             break
         known = found
-        more = _accept(t, _newton(t, _extra_starts(t, need - int(np.sum(mult)), rnd), known))
+        more = _newton(t, _extra_starts(t, need - int(np.sum(mult)), rnd), known)
+        # polish without deflation: a copy of a known root that the deflation held
+        # off converges onto it and is merged below
+        more = _accept(t, _newton(t, more, np.zeros(0, dtype=complex), iters=12))
         found = _merge(np.concatenate([found, more]))
     found = found[np.abs(found.imag) <= math.pi + sliver]
     found, mult = _merge_multiple(t, found)
