@@ -225,27 +225,28 @@ def test_sweep_progress_bar_runs(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_import_is_lazy_and_package_is_callable() -> None:
+    # a fresh interpreter: attribute access first, then the import statement
     code = (
         "import sys, focontrol as foc;"
-        "assert not {'dask','distributed','pandas','pyarrow'} & set(sys.modules);"
+        "heavy = {'dask', 'distributed', 'pandas', 'pyarrow'};"
+        "assert not heavy & set(sys.modules), 'import focontrol';"
+        "s = foc.sweep;"
+        "assert not {'dask', 'distributed', 'pandas'} & set(sys.modules), 'foc.sweep';"
         "import focontrol.sweep as fs;"
-        "assert not {'dask','distributed','pandas'} & set(sys.modules), 'sweep import';"
-        "assert foc.sweep is fs and callable(foc.sweep) and foc.sweep.sweep is fs.sweep;"
-        "assert foc.sweep.latin_hypercube is fs.latin_hypercube;"
+        "assert foc.sweep is s is fs and callable(s) and s.sweep is fs.sweep;"
+        "assert s.latin_hypercube is fs.latin_hypercube and 'sweep' in dir(foc);"
         "df = foc.sweep(lambda a: {'y': 2 * a}, {'a': [1, 2]}, progress=False);"
         "assert df['y'].tolist() == [2, 4];"
-        "assert not {'dask','distributed'} & set(sys.modules), 'serial run';"
+        "assert not {'dask', 'distributed'} & set(sys.modules), 'serial run';"
         "print('ok')"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "ok"
-    # attribute access first, then the import statement: one and the same object
-    code2 = (
-        "import focontrol as foc; s = foc.sweep; import focontrol.sweep;"
-        "assert foc.sweep is s and foc.sweep.monte_carlo and 'sweep' in dir(foc); print('ok')"
-    )
-    out = subprocess.run([sys.executable, "-c", code2], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "ok"
+    # here the import statement ran first (module-level import above): the same object
+    import focontrol.sweep as fs
+
+    assert foc.sweep is fs and foc.sweep.monte_carlo is fs.monte_carlo
+    assert foc.sweep(noisy, {"a": [1.0], "b": [2]}, progress=False)["s"].tolist() == [2.0]
 
 
 def _kw(**params: Any) -> dict[str, Any]:
