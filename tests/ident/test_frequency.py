@@ -141,6 +141,33 @@ def test_interval_coverage_linear_case_large() -> None:
     assert abs(_coverage_linear(2000, 2) - 0.95) < 0.01
 
 
+def _coverage_sk(trials: int, seed: int) -> float:
+    """Rational model, SK + Gauss-Newton polish: asymptotic intervals."""
+    rng = np.random.default_rng(seed)
+    w = np.logspace(-2, 2, 50)
+    H0 = foc.fotf("(s^0.5 + 2)/(s + 3 s^0.5 + 1)").frequency_response(w)
+    true = {"a0": 2.0, "a1": 1.0, "b0": 1.0, "b1": 3.0}
+    hits = total = 0
+    for _ in range(trials):
+        e = 0.002 * (rng.standard_normal(w.size) + 1j * rng.standard_normal(w.size))
+        r = fit_fotf_frequency(w, H0 * (1 + e), q=0.5, n=1, m=2, weights=1 / np.abs(H0) ** 2)
+        for k, v in true.items():
+            lo, hi = r.ci[k]
+            hits += lo <= v <= hi
+            total += 1
+    return hits / total
+
+
+def test_interval_coverage_sk() -> None:
+    # 100 trials of 4 correlated intervals: sampling std about 2.2 %
+    assert abs(_coverage_sk(100, 7) - 0.95) < 0.07
+
+
+@pytest.mark.slow
+def test_interval_coverage_sk_large() -> None:
+    assert abs(_coverage_sk(1000, 8) - 0.95) < 0.015
+
+
 def test_orders_recovered_by_variable_projection() -> None:
     w = np.logspace(-2, 3, 100)
     G = foc.fotf("(0.5s^0.7+2)/(0.8s^2.2+0.5s^0.9+1)")

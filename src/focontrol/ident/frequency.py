@@ -122,7 +122,10 @@ def fit_fotf_frequency(
     real inner product (module docstring); the book asks for QR or SVD on
     column-scaled stacked equations, which this refines, and its condition
     numbers (5.39e21 for q = 1 ...) depend on grid and scaling and are not
-    reproduced. A model of the class is recovered from its own samples to
+    reproduced. ``"sk"`` ends with a few Levenberg–Marquardt steps on the
+    output error (analytic Jacobian, kept only if the cost decreases): the
+    SK fixed point is not the output-error minimizer for noisy data, and the
+    intervals are those of the minimizer. A model of the class is recovered from its own samples to
     rounding error (about 1e-13 relative for the Randles circuit at q = 0.25,
     n = m = 5). The intervals assume independent errors of equal variance
     in the weighted residuals; they are asymptotic (exact for a
@@ -180,6 +183,8 @@ def fit_fotf_frequency(
         qq = check_real("q", q, gt=0.0, le=2.0)
     wc = math.exp(float(np.mean(np.log(om))))
     fit = _fit_fixed_q(om, h, wt, qq, nn, mm, meth, n_it, wc)
+    if meth == "sk" and fit.cond <= _SINGULAR_COND:
+        fit = _polish(om, h, wt, qq, nn, mm, fit, wc)
     return _result(om, h, wt, qq, nn, mm, fit, free_q, lev, meth, n_it)
 
 
@@ -223,11 +228,14 @@ def _parseval_weights(om: FloatArray) -> FloatArray:
 class _Fit:
     """Coefficients in s^{kq} (ascending), b_m = 1, and the LS diagnostics."""
 
-    def __init__(self, a: FloatArray, b: FloatArray, cond: float, its: int) -> None:
+    def __init__(
+        self, a: FloatArray, b: FloatArray, cond: float, its: int, polished: bool = False
+    ) -> None:
         self.a = a
         self.b = b
         self.cond = cond
         self.its = its
+        self.polished = polished
 
 
 def _fit_fixed_q(
@@ -324,6 +332,65 @@ def _levy_step(
         raise NumericalError("fit_fotf_frequency: least-squares solve gave non-finite values")
     nb = qn.shape[1]
     return c[:nb], np.r_[c[nb:], 1.0], cond
+
+
+def _polish(
+    om: FloatArray,
+    h: ComplexArray,
+    wt: FloatArray,
+    q: float,
+    n: int,
+    m: int,
+    fit: _Fit,
+    wc: float,
+) -> _Fit:
+    """Gauss-Newton on the output error from the SK fixed point.
+
+    SK's fixed point is not the output-error minimizer when the data are
+    noisy; a few trust-region steps (in the scaled variable, analytic
+    Jacobian) make it one, so the Jacobian intervals apply. Kept only if the
+    cost decreases.
+    """
+    x = (1j * om / wc) ** q
+    sw = np.sqrt(wt)
+    kn = wc ** (q * np.arange(n + 1))
+    kd = wc ** (q * np.arange(m + 1))
+    p0 = np.r_[fit.a * kn, fit.b[:m] * kd[:m]] / kd[m]
+
+    def model(p: FloatArray) -> tuple[ComplexArray, ComplexArray]:
+        nv = np.polynomial.polynomial.polyval(x, p[: n + 1])
+        dv = np.polynomial.polynomial.polyval(x, np.r_[p[n + 1 :], 1.0])
+        return nv, dv
+
+    def res(p: FloatArray) -> FloatArray:
+        nv, dv = model(p)
+        with np.errstate(all="ignore"):
+            e = sw * (nv / dv - h)
+        r = np.r_[e.real, e.imag]
+        return np.where(np.isfinite(r), r, 1e150)
+
+    def jac(p: FloatArray) -> FloatArray:
+        nv, dv = model(p)
+        with np.errstate(all="ignore"):
+            g = nv / dv
+            cols = [x**k / dv for k in range(n + 1)] + [-g * x**k / dv for k in range(m)]
+            jc = np.column_stack(cols) * sw[:, None]
+        out = np.vstack([jc.real, jc.imag])
+        return np.where(np.isfinite(out), out, 0.0)
+
+    r0 = res(p0)
+    try:
+        sol = scipy.optimize.least_squares(
+            res, p0, jac=jac, method="lm", x_scale="jac", xtol=1e-15, ftol=1e-15, gtol=1e-15,
+            max_nfev=50 * (p0.size + 1),
+        )  # fmt: skip
+    except (ValueError, np.linalg.LinAlgError):
+        return fit
+    if not (np.all(np.isfinite(sol.x)) and 2.0 * sol.cost < float(r0 @ r0)):
+        return fit
+    a = sol.x[: n + 1] * kd[m] / kn
+    b = np.r_[sol.x[n + 1 :], 1.0] * kd[m] / kd
+    return _Fit(a, b, fit.cond, fit.its, polished=True)
 
 
 def _search_q(
@@ -427,6 +494,8 @@ def _result(
             if fit.its >= n_it and n_it > 0
             else f"sk: converged after {fit.its} iteration(s)"
         )
+        if fit.polished:
+            msg += ", then Levenberg-Marquardt on the output error"
     with np.errstate(divide="ignore", invalid="ignore"):
         relerr = float(np.max(np.where(np.abs(h) > 0, np.abs(e) / np.abs(h), np.abs(e))))
     msg += f"; max relative error of the response {relerr:.3g}"
