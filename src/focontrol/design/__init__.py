@@ -39,11 +39,13 @@ from .fopd_motion import tune_fopd_motion
 from .fopi_margins import smith_predictor, tune_fopi_margins, tune_smith_predictor
 from .fopid_specs import tune_fopid_specs
 from .optimal import OptimizationProgress, tune_optimal
+from .relay import RelayResult, relay_estimate, relay_test
 from .result import TuningResult
 
 __all__: list[str] = [
     "FactorTF",
     "OptimizationProgress",
+    "RelayResult",
     "StandardForm",
     "TuningResult",
     "amigo",
@@ -59,6 +61,8 @@ __all__: list[str] = [
     "from_standard_form",
     "ideal_loop",
     "ms_circle",
+    "relay_estimate",
+    "relay_test",
     "smith_predictor",
     "standard_form",
     "tid",
