@@ -150,8 +150,13 @@ def test_huge_orders_are_counted_fast_or_refused_with_the_option() -> None:
     assert foc.stability(foc.fotf("1/(s^1000000+1)")).n_unstable == 500000
     with pytest.raises(NumericalError, match="max_roots"):
         foc.fotf("1/(s^100000+1)").poles()
-    # a larger bound locates them
-    assert sheet_roots(FPoly([1.0, 1.0], [6000.5, 0.0]), max_roots=7000).size == 6000
+    # the bound is the option: s^2000.5 + 1 has 2000 principal-sheet roots
+    d2 = FPoly([1.0, 1.0], [2000.5, 0.0])
+    with pytest.raises(NumericalError, match="max_roots=1000"):
+        sheet_roots(d2, max_roots=1000)
+    r = sheet_roots(d2)
+    assert r.size == 2000
+    np.testing.assert_allclose(np.abs(r), 1.0, rtol=1e-13)
 
 
 def test_stability_routes_agree_on_marginal_and_boundary_cases() -> None:
