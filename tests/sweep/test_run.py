@@ -78,7 +78,7 @@ def test_sweep_serial_equals_local_cluster(client: Any, cluster: Any) -> None:
 
 
 def test_sweep_survives_a_killed_worker(client: Any, tmp_path: Path) -> None:
-    grid = {"a": [0.25 * i for i in range(10)], "b": [1, 2, 3, 4]}
+    grid = {"a": [0.25 * i for i in range(15)], "b": [1, 2, 3, 4]}
     pids = client.run(os.getpid)
     out: dict[str, Any] = {}
 
@@ -90,20 +90,24 @@ def test_sweep_survives_a_killed_worker(client: Any, tmp_path: Path) -> None:
     th.start()
     journal = tmp_path / "kill.parquet"
     t0 = time.monotonic()
-    while time.monotonic() - t0 < 30:  # wait until some rows are finished
-        if any(len(f.read_text().splitlines()) >= 5 for f in journal.glob("_journal-*")):
+    busy: list[str] = []
+    while time.monotonic() - t0 < 60:  # some rows finished and a worker busy with more
+        done = sum(len(f.read_text().splitlines()) for f in journal.glob("_journal-*"))
+        busy = [w for w, keys in client.processing().items() if keys and w in pids]
+        if done >= 5 and busy:
             break
         time.sleep(0.02)
-    victim = sorted(pids.values())[0]
+    assert busy and th.is_alive(), "the sweep ended before a worker could be killed"
+    victim = pids[busy[0]]
     os.kill(victim, signal.SIGKILL)
     th.join(timeout=120)
     assert not th.is_alive()
     df = out["df"]
     assert victim not in client.run(os.getpid).values()
-    assert len(df) == 40 and df["key"].is_unique and df["error"].isna().all()
+    assert len(df) == 60 and df["key"].is_unique and df["error"].isna().all()
     _same(df, foc.sweep(noisy, grid, progress=False))
     stored = foc.sweep.load(tmp_path / "kill.parquet")
-    assert len(stored) == 40 and stored["key"].is_unique
+    assert len(stored) == 60 and stored["key"].is_unique
 
 
 def test_sweep_records_failing_points() -> None:
