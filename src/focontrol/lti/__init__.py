@@ -22,17 +22,21 @@ from .fotf_matrix import FOTFMatrix, append, mimo_interconnect, mimo_parallel, m
 from .fpoly import ORDER_TOL, FPoly
 from .interconnect import feedback, parallel, series
 from .parser import parse_fotf
+from .sheet_roots import MAX_SHEET_ROOTS, SheetCount, count_sheet_roots, sheet_roots
 
 __all__ = [
     "FOSS",
     "FOTF",
     "MAX_LAMBDA_DEGREE",
+    "MAX_SHEET_ROOTS",
     "ORDER_TOL",
     "CommensurateForm",
     "FOTFMatrix",
     "FPoly",
+    "SheetCount",
     "append",
     "commensurate_base",
+    "count_sheet_roots",
     "ctrb",
     "feedback",
     "fotf",
@@ -48,4 +52,5 @@ __all__ = [
     "principal_sheet_roots",
     "realize",
     "series",
+    "sheet_roots",
 ]
