@@ -220,6 +220,10 @@ def test_sweep_rejects_bad_arguments() -> None:
         foc.sweep(noisy, GRID, seed=-1, progress=False)
     with pytest.raises(ValueError, match="must be a directory"):
         foc.sweep(noisy, GRID, store=__file__, progress=False)
+    with pytest.raises(ValueError, match="scheduler must be None, 'local' or a cluster address"):
+        foc.sweep(noisy, GRID, scheduler="locall", progress=False)
+    with pytest.raises(TypeError, match="scheduler must be None"):
+        foc.sweep(noisy, GRID, scheduler=2, progress=False)
 
 
 def test_sweep_progress_bar_runs(capsys: pytest.CaptureFixture[str]) -> None:

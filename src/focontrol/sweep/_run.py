@@ -213,6 +213,24 @@ def _dask(
 
 
 # --------------------------------------------------------------------- the public function
+def _check_scheduler(scheduler: Any) -> None:
+    """None, "local", an address with a port, or a Client (not imported for the check)."""
+    if scheduler is None or scheduler == "local":
+        return
+    if isinstance(scheduler, str):
+        if ":" not in scheduler.rsplit("/", 1)[-1] and "://" not in scheduler:
+            raise ValueError(
+                "scheduler must be None, 'local' or a cluster address such as "
+                f"'tcp://host:8786'; got {scheduler!r}"
+            )
+        return
+    if type(scheduler).__name__ != "Client":
+        raise TypeError(
+            "scheduler must be None, 'local', an address string or a distributed.Client; "
+            f"got {type(scheduler).__name__}"
+        )
+
+
 def _plan(
     func: Any, grid: Any, seed: Any
 ) -> tuple[tuple[str, ...], list[tuple[str, Point, int]], bool]:
@@ -296,10 +314,12 @@ def sweep(
     ValueError
         Before any work: an empty grid, a value list that is not a list or
         is empty, a reserved or non-identifier name, equal points, a grid
-        name that func does not take, a negative seed, or a store written
-        with another sweep seed.
+        name that func does not take, a negative seed, a scheduler string
+        that is neither "local" nor an address, or a store written with
+        another sweep seed.
     TypeError
-        If func is not callable or grid is of no accepted kind.
+        If func is not callable, grid is of no accepted kind or scheduler
+        of no accepted type.
     ImportError
         If pandas/pyarrow (or distributed for a cluster) are missing:
         extra ``[dist]``.
@@ -339,6 +359,7 @@ def sweep(
     [11, 21, 12, 22]
     """
     names, plan, pass_seed = _plan(func, grid, seed)
+    _check_scheduler(scheduler)
     require_pandas()
     st = Store(store) if store is not None else None
     done: dict[str, Point] = {}
