@@ -168,3 +168,20 @@ def test_frequency_response_rejects_omega() -> None:
     f = DiscreteFilter([1.0], [1.0], 0.1)
     with pytest.raises(ValueError, match="omega must be >= 0"):
         f.frequency_response([-1.0])
+
+
+def test_sos_of_filters_with_poles_at_z_plus_minus_one() -> None:
+    # a Tustin PID has its integrator pole at z = 1 and the Tustin derivative's
+    # pole at z = -1; the sos() check used to evaluate exactly there (inf/inf)
+    import scipy.signal as ssig
+
+    import focontrol as foc
+
+    x = np.random.default_rng(3).standard_normal(300)
+    pid = foc.amigo(1.0, 1.0, 5.0, structure="pid").controller
+    fmigo = foc.fotf("(0.4765s^1.2 + 0.1513)/s^1.2")
+    for model, method in ((pid, "tustin-cfe"), (fmigo, "al-alaoui-cfe"), (fmigo, "tustin-cfe")):
+        F = foc.discretize(model, 0.01, method=method)
+        y_ref = F.lfilter(x)
+        scale = float(np.max(np.abs(y_ref)))
+        np.testing.assert_allclose(ssig.sosfilt(F.sos(), x), y_ref, atol=1e-6 * scale)

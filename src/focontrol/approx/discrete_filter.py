@@ -637,7 +637,10 @@ class DiscreteFilter:
         z = np.concatenate([z, np.zeros(n - z.size)])
         p = np.concatenate([p, np.zeros(n - p.size)])
         sos: FloatArray = np.asarray(ssig.zpk2sos(z, p, k, pairing="nearest"), dtype=float)
-        w = np.linspace(0.0, math.pi / self._dt, 64)
+        # mid-band points: never exactly z = 1 or z = -1, where integrators and
+        # Tustin differentiators put their poles (the check would compare two
+        # rounding-level infinities there)
+        w = (np.arange(64) + 0.5) * (math.pi / self._dt / 64)
         zz = np.exp(1j * w * self._dt)
         h_ref = self._eval(zz)
         h_sos = np.ones_like(zz)
