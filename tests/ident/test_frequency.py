@@ -41,13 +41,16 @@ def test_randles_q025_recovers_exact_coefficients() -> None:
     r2 = math.sqrt(2.0)
     a_true = {"a0": 100 * r2, "a2": 10010.0, "a3": r2, "a5": 100.0}
     b_true = {"b2": 0.1, "b3": r2 / 100}
+    # the book's tolerance is 1e-4 (non-zero) and 1e-6 max|coef| (spurious);
+    # SK + the output-error polish reach rounding level
     for k, v in {**a_true, **b_true}.items():
-        assert r.params[k] == pytest.approx(v, rel=1e-4), k
+        assert r.params[k] == pytest.approx(v, rel=1e-10), k
     amax = max(abs(r.params[f"a{k}"]) for k in range(6))
     for k in ("a1", "a4"):
-        assert abs(r.params[k]) <= 1e-6 * amax
+        assert abs(r.params[k]) <= 1e-13 * amax
     for k in ("b0", "b1", "b4"):
-        assert abs(r.params[k]) <= 1e-6
+        assert abs(r.params[k]) <= 1e-13
+    assert "max relative error of the response" in r.message
     # q = 1 (integer order) is far worse at the same complexity
     r1 = fit_fotf_frequency(w, Z, q=1.0, n=4, weights=1 / np.abs(Z) ** 2)
     assert r1.cost > 1e6 * r.cost

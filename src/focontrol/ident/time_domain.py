@@ -273,7 +273,8 @@ def fit_fotf_time(
     >>> y = foc.step_response(G, t, method="exact").outputs
     >>> r = foc.fit_fotf_time(t, np.ones_like(t), y, structure="fofopdt",
     ...                       bounds={"L": (0.0, 0.0)})
-    ... # doctest: +SKIP
+    >>> round(r.params["alpha"], 3), r.success
+    (0.8, True)
     """
     tt, h = check_uniform_grid("t", t)
     uu = as_float_array("u", u)
