@@ -14,6 +14,7 @@ classical rules the book compares against (:func:`ziegler_nichols`,
 
 from __future__ import annotations
 
+from .autotune import autotune_fopid, fopid_lead_lag, fopid_standard, to_standard_form
 from .classical import amigo, ziegler_nichols
 from .controllers import (
     StandardForm,
@@ -49,6 +50,7 @@ __all__: list[str] = [
     "StandardForm",
     "TuningResult",
     "amigo",
+    "autotune_fopid",
     "fmigo_rule",
     "follc",
     "follc_alpha_min",
@@ -57,6 +59,8 @@ __all__: list[str] = [
     "fopd",
     "fopi",
     "fopid",
+    "fopid_lead_lag",
+    "fopid_standard",
     "fpi",
     "from_standard_form",
     "ideal_loop",
@@ -66,6 +70,7 @@ __all__: list[str] = [
     "smith_predictor",
     "standard_form",
     "tid",
+    "to_standard_form",
     "tune_fmigo",
     "tune_follc",
     "tune_fopd_motion",

@@ -165,33 +165,39 @@ def _simulate_fotf(
     h = np.asarray(step_response(g0, t).outputs, dtype=float).reshape(-1)
     taus = [theta]
     dus = [d]
-    state = 1.0  # the relay starts at +d
     y = np.zeros(n + 1)
-    u = np.zeros(n + 1)
+
+    def add(tau: float, du: float) -> None:
+        i = int(np.searchsorted(t, tau, side="right"))
+        y[i:] += du * np.interp(t[i:] - tau, t, h)
+
+    # event-driven: each switch adds a shifted step response to the future
+    # output (vectorized); the next switch is the first sample past the
+    # threshold, its instant interpolated linearly between the two samples
+    add(theta, d)
+    state, k = 1.0, 1  # the relay starts at +d
+    while k <= n:
+        cond = y[k:] >= eps if state > 0 else y[k:] <= -eps
+        j = int(np.argmax(cond))
+        if not cond[j]:
+            break
+        j += k
+        level = eps if state > 0 else -eps
+        y0, y1 = y[j - 1], y[j]
+        frac = min(max((level - y0) / (y1 - y0), 0.0), 1.0) if y1 != y0 else 1.0
+        ts = t[j - 1] + frac * dt
+        if not math.isfinite(y1) or abs(y1) > 1e12:
+            raise NumericalError(f"the relay loop diverged at t = {t[j]:.6g} s")
+        state = -state
+        taus.append(ts + theta)
+        dus.append(2.0 * d * state)
+        add(ts + theta, 2.0 * d * state)
+        k = j + 1
     tau_arr = np.array(taus)
     du_arr = np.array(dus)
-    for k in range(1, n + 1):
-        tk = t[k]
-        lag = tk - tau_arr
-        m = lag > 0
-        y[k] = float(np.dot(du_arr[m], np.interp(lag[m], t, h)))
-        u[k] = float(np.sum(du_arr[tau_arr <= tk]))
-        e0, e1 = -y[k - 1], -y[k]
-        new = None
-        if state > 0 and e1 <= -eps:
-            new, level = -1.0, -eps
-        elif state < 0 and e1 >= eps:
-            new, level = 1.0, eps
-        if new is not None:
-            frac = min(max((level - e0) / (e1 - e0), 0.0), 1.0) if e1 != e0 else 1.0
-            ts = t[k - 1] + frac * dt
-            taus.append(ts + theta)
-            dus.append(2.0 * d * new)
-            state = new
-            tau_arr = np.array(taus)
-            du_arr = np.array(dus)
-        if not math.isfinite(y[k]) or abs(y[k]) > 1e12:
-            raise NumericalError(f"the relay loop diverged at t = {tk:.6g} s")
+    u = np.asarray((t[:, None] >= tau_arr[None, :]).astype(float) @ du_arr, dtype=float)
+    if not np.all(np.isfinite(y)) or float(np.max(np.abs(y))) > 1e12:
+        raise NumericalError("the relay loop diverged")
     ups = np.array([ta - theta for ta, du in zip(taus[1:], dus[1:], strict=True) if du > 0])
 
     def y_at(tt: FloatArray) -> FloatArray:
