@@ -226,5 +226,8 @@ def test_indistinguishable_orders_are_not_identifiable() -> None:
     w = np.logspace(-2, 2, 40)
     G = foc.fotf("1/(s^0.5+1)")
     r = fit_fotf_orders(w, G.frequency_response(w), num_orders=[0], den_orders=[0.5, 0.4, 0])
-    # the data need one non-constant term; the second cannot be determined
-    assert not r.success or abs(r.params["b1"]) < 1e-6
+    # the data need one non-constant term: the second's coefficient is 0 and
+    # its order then has no effect at all
+    assert not r.success and "not identifiable" in r.message
+    assert r.stderr["gamma1"] == float("inf")
+    assert abs(r.params["b1"]) < 1e-12

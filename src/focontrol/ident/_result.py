@@ -115,14 +115,19 @@ def jacobian_statistics(
     """Standard errors, intervals, Jacobian condition number and rank.
 
     Column-scaled SVD of J; singular values below ``rtol sigma_max`` (default
-    ``N eps``) count as
-    rank deficiency and give infinite standard errors for the parameters they
-    involve.
+    ``N eps``) count as rank deficiency and give infinite standard errors for
+    the parameters they involve, as do parameters whose column, times the
+    parameter's size, is below 1e-10 of the largest such effect.
     """
     n, p = jac.shape
-    scale = np.linalg.norm(jac, axis=0)
-    scale = np.where(scale > 0, scale, 1.0)
-    js = jac / scale
+    norms = np.linalg.norm(jac, axis=0)
+    # a parameter whose whole effect (column norm times its size) is
+    # negligible next to the others' is not determined by the data (column
+    # scaling alone would blow such a column up to unit norm)
+    effect = norms * np.maximum(np.abs(values), 1.0)
+    dead = effect <= 1e-10 * (float(np.max(effect)) if effect.size else 0.0)
+    scale = np.where(norms > 0, norms, 1.0)
+    js = np.where(dead, 0.0, jac / scale)
     sv_u, sv, vt = np.linalg.svd(js, full_matrices=False)
     del sv_u
     rel = max(n, p) * np.finfo(float).eps if rtol is None else rtol
@@ -139,7 +144,7 @@ def jacobian_statistics(
         var = np.sum((vt.T / sv) ** 2, axis=1) * s2 / scale**2
     else:
         null = vt[~keep]
-        involved = np.any(np.abs(null) > 1e-8, axis=0)
+        involved = np.any(np.abs(null) > 1e-8, axis=0) | dead
         inv = np.sum((vt[keep].T / sv[keep]) ** 2, axis=1) * s2 / scale**2
         var = np.where(involved, math.inf, inv)
     se = np.sqrt(var)
