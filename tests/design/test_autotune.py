@@ -11,7 +11,7 @@ from focontrol.design import (
     autotune_fopid,
     fopid_lead_lag,
     fopid_standard,
-    to_standard_form,
+    lead_lag_standard_form,
 )
 from focontrol.design.autotune import design_from_relay
 from focontrol.lti import fotf
@@ -22,7 +22,7 @@ G1 = fotf("1.4*exp(-0.05s)/(s*(0.7s+1))")  # Book (17.1)
 def test_standard_form_needs_the_corrected_kp() -> None:
     p = {"k": 1.7, "lam1": 0.43, "lam": 0.85, "lam2": 4.0, "x": 0.01, "mu": 0.8}
     C = fopid_lead_lag(**p)
-    std = to_standard_form(**p)
+    std = lead_lag_standard_form(**p)
     assert std["Kp"] == pytest.approx(1.7 * 0.43**0.85)  # k' lam1^(+lam), erratum E8.8
     Cs = fopid_standard(**std)
     s = np.array([0.3j, 1 + 2j, 10j, 0.01 + 50j])

@@ -14,7 +14,7 @@ classical rules the book compares against (:func:`ziegler_nichols`,
 
 from __future__ import annotations
 
-from .autotune import autotune_fopid, fopid_lead_lag, fopid_standard, to_standard_form
+from .autotune import autotune_fopid, fopid_lead_lag, fopid_standard, lead_lag_standard_form
 from .classical import amigo, ziegler_nichols
 from .controllers import (
     StandardForm,
@@ -64,13 +64,13 @@ __all__: list[str] = [
     "fpi",
     "from_standard_form",
     "ideal_loop",
+    "lead_lag_standard_form",
     "ms_circle",
     "relay_estimate",
     "relay_test",
     "smith_predictor",
     "standard_form",
     "tid",
-    "to_standard_form",
     "tune_fmigo",
     "tune_follc",
     "tune_fopd_motion",

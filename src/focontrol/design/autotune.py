@@ -35,11 +35,13 @@ from .follc import _choose_alpha, follc_from_point
 from .relay import RelayResult, relay_test
 from .result import TuningResult
 
-__all__ = ["autotune_fopid", "fopid_lead_lag", "fopid_standard", "to_standard_form"]
+__all__ = ["autotune_fopid", "fopid_lead_lag", "fopid_standard", "lead_lag_standard_form"]
 
 
 def fopid_lead_lag(k: float, lam1: float, lam: float, lam2: float, x: float, mu: float) -> FactorTF:
-    """PI^lambda D^mu of FO lead-lag form k ((lam1 s+1)/s)^lam ((lam2 s+1)/(x lam2 s+1))^mu.
+    """PI^lambda D^mu in the FO lead-lag form of Book (9.1).
+
+    k ((lam1 s + 1)/s)^lam ((lam2 s + 1)/(x lam2 s + 1))^mu.
 
     Parameters
     ----------
@@ -133,7 +135,7 @@ def fopid_standard(Kp: float, Ti: float, lam: float, Td: float, N: float, mu: fl
     return FactorTF(kp, ((ti, 1.0, ti, 0.0, la), (td * (1 + 1 / n), 1.0, td / n, 1.0, m)))
 
 
-def to_standard_form(
+def lead_lag_standard_form(
     k: float, lam1: float, lam: float, lam2: float, x: float, mu: float
 ) -> dict[str, float]:
     """Parameters of the standard form (9.14) equal to the lead-lag form (9.1).
@@ -237,7 +239,7 @@ def autotune_fopid(
     -------
     TuningResult
         ``controller = fopid_lead_lag(k, lam1, lam, lam2, x, mu)`` (k = 1);
-        ``params`` with those keys (:func:`to_standard_form` converts them);
+        ``params`` with those keys (:func:`lead_lag_standard_form` converts them);
         ``achieved``: the exact loop's ``stable``, ``gm``, ``pm``, ``wcg``,
         ``wcp``, ``flatness`` (at w_u), ``ms``, ``mt``; the relay's ``wu``,
         ``delay``, ``slope`` (v, s), ``relay_gain``/``relay_phase`` (the
