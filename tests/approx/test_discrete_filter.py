@@ -185,3 +185,25 @@ def test_sos_of_filters_with_poles_at_z_plus_minus_one() -> None:
         y_ref = F.lfilter(x)
         scale = float(np.max(np.abs(y_ref)))
         np.testing.assert_allclose(ssig.sosfilt(F.sos(), x), y_ref, atol=1e-6 * scale)
+
+
+def test_schur_cohn_certifies_stability_like_the_roots() -> None:
+    from focontrol.approx._filter_checks import schur_cohn_stable
+
+    rng = np.random.default_rng(11)
+    for trial in range(300):
+        n = int(rng.integers(1, 25))
+        if trial % 2:
+            r = rng.uniform(0.2, 1.3, n) * np.exp(1j * rng.uniform(0.0, np.pi, n))
+            roots = np.concatenate([r, r.conj()])
+        else:
+            roots = rng.uniform(-1.3, 1.3, n)
+        if np.min(np.abs(np.abs(roots) - 1.0)) < 1e-3:
+            continue  # too close to the circle to compare verdicts
+        a = np.real(np.poly(roots))
+        assert schur_cohn_stable(a, ()) == bool(np.all(np.abs(roots) < 1.0))
+    # integrator poles at z = 1 and the Tustin pole at z = -1 are divided out
+    a = np.real(np.poly([1.0, 1.0, -1.0, 0.5, -0.3 + 0.2j, -0.3 - 0.2j]))
+    assert schur_cohn_stable(a, (1.0, -1.0))
+    assert not schur_cohn_stable(a, ())
+    assert not schur_cohn_stable(np.real(np.poly([1.0, 1.01])), (1.0,))

@@ -99,6 +99,59 @@ def _refine(
     return float(w[idx[0]] if rising else w[idx[-1]])
 
 
+def _deflate(a: FloatArray, z0: float) -> tuple[FloatArray, bool]:
+    """Divide A(w) = sum a_k w^k by (1 - z0 w) if the pole z0 is a root (w = 1/z0).
+
+    Synthetic division (a cumulative sum for z0 = 1); the remainder must vanish
+    to 1e-10 of the coefficient scale, otherwise A is returned unchanged.
+    """
+    q = np.empty(a.size - 1)
+    acc = 0.0
+    for k in range(a.size - 1):  # q_k = a_k + z0 q_{k-1}
+        acc = a[k] + z0 * acc
+        q[k] = acc
+    rem = a[-1] + z0 * acc
+    if abs(rem) <= 1e-10 * float(np.sum(np.abs(a))):
+        return q, True
+    return a, False
+
+
+def schur_cohn_stable(a: FloatArray, known: tuple[float, ...] = (1.0,)) -> bool:
+    """True if every pole of 1/A(z^-1) lies strictly inside the unit circle.
+
+    Poles at the real points ``known`` (z = 1 of integrators, z = -1 of the
+    Tustin differentiator) are divided out first. The rest is decided by the
+    Schur-Cohn (Levinson step-down) recursion: all reflection coefficients
+    |k_m| < 1 iff all poles are inside. O(n^2) operations instead of the
+    O(n^3) of the roots; a False answer means "not certified" (a pole on or
+    outside the circle, or a reflection coefficient within 1e-9 of 1),
+    which the caller settles with the roots.
+
+    References
+    ----------
+    Jury, *Theory and Application of the z-Transform Method* (1964), ch. 3
+    (Schur-Cohn test); Book §12.2 (stability of the discretized filters).
+    """
+    c = np.asarray(a, dtype=float)
+    c = np.trim_zeros(c, "b")
+    if c.size == 0 or c[0] == 0.0:
+        return False
+    for z0 in known:
+        for _ in range(8):  # a few repeated integrators at most
+            if c.size < 2:
+                break
+            c, hit = _deflate(c, z0)
+            if not hit:
+                break
+    c = c / c[0]
+    for m in range(c.size - 1, 0, -1):
+        k = c[m]
+        if not abs(k) < 1.0 - 1e-9:
+            return False
+        c = (c[:m] - k * c[m:0:-1]) / (1.0 - k * k)
+    return True
+
+
 def pole_verdict(filt: DiscreteFilter, exact: tuple[complex, ...] = ()) -> str | None:
     """None for a stable or integrator-marginal filter, else the warning text.
 
@@ -113,6 +166,9 @@ def pole_verdict(filt: DiscreteFilter, exact: tuple[complex, ...] = ()) -> str |
     (an undamped oscillation), beyond that as unstable with the number of
     samples in which their mode grows by a factor e.
     """
+    known = tuple(float(z.real) for z in (1.0, *exact) if abs(complex(z).imag) == 0.0)
+    if schur_cohn_stable(np.asarray(filt.a, dtype=float), known):
+        return None  # certified stable without the O(n^3) roots
     poles = filt.poles()
     near = poles[np.abs(poles) > 1.0 - _CANCEL_TOL]
     for z0 in (1.0, *exact):
