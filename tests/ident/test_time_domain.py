@@ -167,3 +167,16 @@ def test_bad_input() -> None:
         fit_fotf_time(t, u, y, structure=3)
     with pytest.raises(ValueError, match="low <= high"):
         fit_fotf_time(t, u, y, bounds={"K": (2.0, 1.0)})
+
+
+def test_general_input_without_start_values() -> None:
+    """A random binary input: the default start comes from the grid search."""
+    t = np.linspace(0.0, 30.0, 1501)
+    rng = np.random.default_rng(3)
+    u = np.r_[np.repeat(np.sign(rng.standard_normal(30)), 50), 1.0]
+    tpl = TEMPLATES["fofopdt"]
+    y = simulate_parts(tpl.parts(np.array([2.0, 0.7, 1.5, 0.8])), t, u, t[1], 1)
+    r = fit_fotf_time(t, u, y, structure="fofopdt", order=1)
+    assert r.success, r.message
+    for k, v in TRUE.items():
+        assert r.params[k] == pytest.approx(v, rel=1e-6), k

@@ -119,6 +119,8 @@ def _problem(
                 f"FOTF, got {structure!r}"
             )
         x0 = tpl.start(t, u, y)
+        if not p0 and tpl.name in _GRID_START and not _step_like(u):
+            x0 = _grid_start(tpl.name, t, u, y, x0)
         names = tpl.names
         lo = np.array(tpl.lower, float)
         hi = np.array(tpl.upper, float)
@@ -170,6 +172,47 @@ def _problem(
     return _Problem(names, x0, lo, hi, parts_fn, label)
 
 
+#: templates whose default start is searched on a grid for non-step inputs
+_GRID_START = ("fofopdt", "foipdt")
+
+
+def _step_like(u: FloatArray) -> bool:
+    return bool(np.all(u[1:] == u[1])) if u.size > 1 else True
+
+
+def _grid_start(
+    name: str, t: FloatArray, u: FloatArray, y: FloatArray, x0: FloatArray
+) -> FloatArray:
+    """Coarse grid over the nonlinear parameters, gain by linear least squares.
+
+    For a general input the step heuristics of the templates do not apply;
+    the response is linear in K, so each grid point costs one simulation.
+    """
+    span = float(t[-1] - t[0]) or 1.0
+    h = float(t[1] - t[0])
+    best = (math.inf, x0)
+    lags = (0.0, 0.02 * span, 0.06 * span, 0.15 * span)
+    alphas = (0.5, 0.8, 1.0, 1.3)
+    taus = tuple(span * f for f in (0.003, 0.01, 0.03, 0.1, 0.3)) if name == "fofopdt" else (1.0,)
+    for lag in lags:
+        for al in alphas:
+            for tc in taus:
+                x = np.array([1.0, lag, tc, al]) if name == "fofopdt" else np.array([1.0, lag, al])
+                try:
+                    yh = simulate_parts(TEMPLATES[name].parts(x), t, u, h, 1)
+                except (NumericalError, ValueError):
+                    continue
+                den = float(yh @ yh)
+                if den <= 0 or not math.isfinite(den):
+                    continue
+                k = float(yh @ y) / den
+                cost = float(np.sum((k * yh - y) ** 2))
+                if cost < best[0]:
+                    x[0] = k
+                    best = (cost, x)
+    return best[1]
+
+
 def fit_fotf_time(
     t: Any,
     u: Any,
@@ -204,7 +247,10 @@ def fit_fotf_time(
         parameters), with ``p0`` naming them.
     p0 : dict, optional
         Starting values by name (templates: default from the data's gain,
-        dead time and 63 % time; required for a callable).
+        dead time and 63 % time for step data; for other inputs the
+        ``fofopdt`` and ``foipdt`` starts are the best point of a coarse grid
+        of orders, time constants and dead times with the gain by linear
+        least squares; required for a callable).
     bounds : dict, optional
         ``{name: (low, high)}`` replacing the template's bounds
         (templates keep gains free, times and L >= 0, orders in (0.01, 2]).
