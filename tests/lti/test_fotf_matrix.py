@@ -128,9 +128,9 @@ def test_integer_order_vs_python_control() -> None:
     # feedback vs python-control's pointwise loop
     F = Gi.feedback()
     Gw = np.moveaxis(ref, -1, 0)
-    # the closed loop is stored as expanded polynomials (degree 12 here): near the
-    # lightly damped pair (omega ~ 1.5) their evaluation loses ~3 digits
-    np.testing.assert_allclose(F(1j * w), np.linalg.solve(np.eye(2) + Gw, Gw), rtol=1e-9)
+    # closed on the minimal realization: expanded entry products (degree 12) would
+    # lose ~3 digits near the lightly damped pair (omega ~ 1.5)
+    np.testing.assert_allclose(F(1j * w), np.linalg.solve(np.eye(2) + Gw, Gw), rtol=1e-12)
     # SISO entry norms vs python-control
     g11 = control.ss(A_INT, B_INT[:, :1], C_INT[:1], D_INT[:1, :1])
     assert Gi[0, 0].to_control() is not None

@@ -346,6 +346,12 @@ class FOTFMatrix:
         -----
         The inverse is Gauss-Jordan elimination with entry arithmetic
         (exact, no cancellation), limited to p <= 8; O(p^3) entry products.
+        For commensurate delay-free loops the loop is also closed on the
+        stacked state-space realization (Kalman-reduced, converted back
+        entry by entry: minimal common denominators), and the form that
+        evaluates closer to (I - sign G K)^-1 G at five test points is
+        returned (the state-space form keeps ~12 digits near lightly damped
+        integer-order poles where expanded products keep ~9).
 
         References
         ----------
@@ -367,9 +373,21 @@ class FOTFMatrix:
             [(FOTF(1.0) if i == j else FOTF(0.0)) - sign * GK[i][j] for j in range(p)]
             for i in range(p)
         ]
-        return FOTFMatrix(
+        exact = FOTFMatrix(
             _matmul(_inverse(M), self._tfs), inputs=self.input_labels, outputs=self.output_labels
         )
+        cl = _ss_feedback(self, K, sign)
+        if cl is None:
+            return exact
+        ss_form = FOTFMatrix(cl, inputs=self.input_labels, outputs=self.output_labels)
+        # keep the form that evaluates closer to the loop at a few points
+        z = np.array([0.37j, 1.3 + 0.9j, 4.1j, 0.05 + 0.02j, 30.0j])
+        Gz, Kz = self(z), K(z)
+        with np.errstate(all="ignore"):
+            ref = np.linalg.solve(np.eye(p) - sign * Gz @ Kz, Gz)
+            e_ss = float(np.max(np.abs(ss_form(z) - ref) / np.maximum(np.abs(ref), 1e-300)))
+            e_ex = float(np.max(np.abs(exact(z) - ref) / np.maximum(np.abs(ref), 1e-300)))
+        return ss_form if e_ss < e_ex else exact
 
     # ------------------------------------------------------- conversions
     def commensurate_base(self) -> float | None:
@@ -1070,6 +1088,41 @@ def mimo_parallel(*systems: FOTFMatrix) -> FOTFMatrix:
     for s in systems[1:]:
         out = out + FOTFMatrix._coerce(s)
     return out
+
+
+def _ss_feedback(G: FOTFMatrix, K: FOTFMatrix, sign: int) -> FOSS | None:
+    """Closed loop on the stacked commensurate realization (None if not realizable).
+
+    With P = diag(G, K) = (A, B, C, D), u = E r + F y (u_G = r + sign y_K,
+    u_K = y_G) and M = (I - F D)^-1: A + B M F C, B M E, C + D M F C, D M E,
+    then the Kalman reduction. The transfer matrix of the result has the
+    minimal common denominators (fewer digits lost than the entry products).
+    """
+    p, m = G.shape
+    P = append(G, K)
+    if P._realization() is None:
+        return None
+    try:
+        f = P.to_foss(minimal=False)
+    except ValueError:
+        return None
+    A, B, C, D = f.A, f.B, f.C, f.D
+    nu, ny = m + p, p + m
+    E = np.zeros((nu, m))
+    E[:m, :m] = np.eye(m)
+    F = np.zeros((nu, ny))
+    F[:m, p:] = sign * np.eye(m)
+    F[m:, :p] = np.eye(p)
+    Mi = np.eye(nu) - F @ D
+    if np.linalg.cond(Mi) > 1e12:
+        return None
+    M = np.linalg.solve(Mi, np.hstack([F @ C, E]))
+    MFC, ME = M[:, : A.shape[0]], M[:, A.shape[0] :]
+    Acl, Bcl = A + B @ MFC, B @ ME
+    Ccl, Dcl = (C + D @ MFC)[:p], (D @ ME)[:p]
+    if Acl.shape[0]:
+        Acl, Bcl, Ccl = _kalman_minimal(Acl, Bcl, Ccl)
+    return FOSS(Acl, Bcl, Ccl, Dcl, f.alpha)
 
 
 def _matmul(X: Sequence[Sequence[FOTF]], Y: Sequence[Sequence[FOTF]]) -> list[list[FOTF]]:
