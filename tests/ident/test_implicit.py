@@ -92,6 +92,9 @@ def test_algebra_fit_and_plot() -> None:
     r = B.fit(w, q=0.5, n=4)
     assert r.success, r.message
     assert np.max(np.abs(r.model.frequency_response(w) / B.frequency_response(w) - 1)) < 1e-3
+    tf = B.approximate(w, 4, 4)
+    err = np.abs(tf(1j * w) / B.frequency_response(w) - 1)
+    assert np.max(err) < 1e-2
     frd = B.to_frd(w)
     np.testing.assert_allclose(frd.frdata[0, 0], B.frequency_response(w))
     B.bode_plot(w)

@@ -312,6 +312,39 @@ class ImplicitTF:
             raise ValueError(f"{self!r} is not finite and non-zero at every omega")
         return fit_fotf_frequency(w, h, q=q, n=n, m=m, weights=1.0 / np.abs(h) ** 2)
 
+    def approximate(self, omega: ArrayLike, nb: int, na: int) -> Any:
+        """Integer-order rational approximation by :func:`focontrol.fit_frequency`.
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies in rad/s, > 0 (the band of the approximation).
+        nb, na : int
+            Numerator and denominator degrees in s.
+
+        Returns
+        -------
+        control.TransferFunction
+            Levy + Sanathanan–Koerner fit with relative weights 1/|G|^2.
+
+        Raises
+        ------
+        ValueError
+            As :func:`focontrol.fit_frequency`, or if G is not finite and
+            non-zero at omega.
+
+        References
+        ----------
+        Book §12.3 (``invfreqs``-type fits of FO responses).
+        """
+        from ..approx import fit_frequency
+
+        w = as_float_array("omega", omega)
+        h = self.frequency_response(w)
+        if not np.all(np.isfinite(h)) or np.any(h == 0):
+            raise ValueError(f"{self!r} is not finite and non-zero at every omega")
+        return fit_frequency(w, h, nb, na, weights=1.0 / np.abs(h) ** 2)
+
     # ---------------------------------------------------------- time domain
     def _invert(self, t: Any, kind: str, nodes: int | None) -> tuple[FloatArray, FloatArray]:
         tt = as_float_array("t", t)
