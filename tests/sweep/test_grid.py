@@ -92,5 +92,4 @@ def test_public_functions_follow_the_docstring_conventions(name: str, func: Any)
         assert not isinstance(p.default, (list, dict, set)), name
     assert fs.__all__ == sorted(fs.__all__, key=lambda s: (not s[:1].isupper(), s))
     # the callable package takes the same arguments as sweep
-    call = inspect.signature(type(fs).__call__)
-    assert list(call.parameters)[1:] == list(inspect.signature(fs.sweep).parameters)
+    assert inspect.signature(fs) == inspect.signature(fs.sweep)

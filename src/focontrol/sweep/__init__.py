@@ -57,7 +57,7 @@ __all__ = [
 
 
 class _CallableModule(types.ModuleType):
-    """The package module, callable as :func:`sweep`."""
+    """The package module, callable as :func:`sweep` (same arguments)."""
 
     def __call__(
         self,
