@@ -231,3 +231,24 @@ def test_indistinguishable_orders_are_not_identifiable() -> None:
     assert not r.success and "not identifiable" in r.message
     assert r.stderr["gamma1"] == float("inf")
     assert abs(r.params["b1"]) < 1e-12
+
+
+def _coverage_free_q(trials: int, seed: int) -> float:
+    rng = np.random.default_rng(seed)
+    w = np.logspace(-2, 2, 80)
+    H0 = foc.fotf("1/(s^1.4 + 2 s^0.7 + 1)").frequency_response(w)
+    true = {"a0": 1.0, "b0": 1.0, "b1": 2.0, "q": 0.7}
+    hits = total = 0
+    for _ in range(trials):
+        e = 0.003 * (rng.standard_normal(w.size) + 1j * rng.standard_normal(w.size))
+        r = fit_fotf_frequency(w, H0 * (1 + e), q=None, n=0, m=2, weights=1 / np.abs(H0) ** 2)
+        for k, v in true.items():
+            lo, hi = r.ci[k]
+            hits += lo <= v <= hi
+            total += 1
+    return hits / total
+
+
+@pytest.mark.slow
+def test_interval_coverage_free_q() -> None:
+    assert abs(_coverage_free_q(300, 9) - 0.95) < 0.025

@@ -406,23 +406,28 @@ def _search_q(
 ) -> float:
     wc = math.exp(float(np.mean(np.log(om))))
 
-    def cost(qv: float) -> float:
+    def cost(qv: float, polish: bool = False) -> float:
         try:
             f = _fit_fixed_q(om, h, wt, qv, n, m, meth, n_it, wc)
+            if polish and f.cond <= _SINGULAR_COND:
+                f = _polish(om, h, wt, qv, n, m, f, wc)
         except NumericalError:
             return math.inf
         e = _model_error(om, h, f.a, f.b, qv)
         return float(np.sum(wt * np.abs(e) ** 2))
 
+    # grid on the SK cost (cheap), then Brent on the profile of the output
+    # error (SK + polish for "sk"), so q and the coefficients minimize it jointly
     grid = np.linspace(lo, hi, 40)
     vals = np.array([cost(float(g)) for g in grid])
     k = int(np.argmin(vals))
     a = grid[max(k - 1, 0)]
     b = grid[min(k + 1, grid.size - 1)]
+    pol = meth == "sk"
     res = scipy.optimize.minimize_scalar(
-        cost, bounds=(a, b), method="bounded", options={"xatol": 1e-10}
+        lambda qv: cost(qv, pol), bounds=(a, b), method="bounded", options={"xatol": 1e-10}
     )
-    return float(res.x) if res.fun <= vals[k] else float(grid[k])
+    return float(res.x) if res.fun <= cost(float(grid[k]), pol) else float(grid[k])
 
 
 def _model_error(
