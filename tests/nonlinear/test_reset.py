@@ -40,7 +40,7 @@ def test_clegg_df_is_the_quadrature_of_11_42() -> None:
 
 
 def test_generalized_lag_range() -> None:
-    # E11.6: 0 deg at theta -> +-pi/2, 38.15 deg at 0 (Clegg), 51.76 deg at -arcsin(pi/4)
+    # E11.8: 0 deg at theta -> +-pi/2, 38.15 deg at 0 (Clegg), 51.76 deg at -arcsin(pi/4)
     assert pytest.approx(51.7575, abs=1e-4) == GRI_MAX_LAG_DEG
     assert generalized_reset_df(1.0, 0.0) == pytest.approx(clegg_df(1.0), rel=1e-15)
     th = np.linspace(-np.pi / 2 + 1e-9, np.pi / 2 - 1e-9, 2001)
@@ -65,7 +65,7 @@ def test_fractional_closed_form() -> None:
         h = a * np.pi / 2
         assert np.angle(n) == pytest.approx(
             -np.arctan(q / (1 + q / np.tan(h))), abs=1e-14
-        )  # (11.50) with E11.8
+        )  # (11.50) with E11.10
         assert abs(n) * 2.0**a == pytest.approx(abs(fractional_reset_df(1.0, a)), rel=1e-14)
     assert fractional_reset_df(1.0, 1.0) == pytest.approx(clegg_df(1.0), rel=1e-14)
     assert -np.degrees(np.angle(fractional_reset_df(1.0, 1.5))) == pytest.approx(74.72, abs=0.01)
@@ -74,7 +74,7 @@ def test_fractional_closed_form() -> None:
 def test_fractional_df_is_the_quadrature_of_11_48() -> None:
     from scipy.integrate import quad
 
-    a, amp, w = 0.6, 2.0, 1.0  # (11.48) with its factor A (E11.7)
+    a, amp, w = 0.6, 2.0, 1.0  # (11.48) with its factor A (E11.9)
     h = a * np.pi / 2
     y = lambda p: amp * w**-a * (np.sin(p - h) + np.sin(h))  # noqa: E731
     re = quad(lambda p: y(p) * np.cos(p), 0, np.pi)[0]

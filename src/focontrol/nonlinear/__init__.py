@@ -25,6 +25,15 @@ The errata applied are listed in docs/errata.md under E11.
 
 from __future__ import annotations
 
+from .mrac import (
+    FrozenStability,
+    MRACResult,
+    mit_feedforward,
+    mit_fractional_model,
+    mit_frozen_stability,
+    mit_threshold,
+    mrac_first_order,
+)
 from .reset import (
     GRI_MAX_LAG_DEG,
     GRI_MAX_LAG_THETA,
@@ -42,6 +51,8 @@ from .reset import (
 __all__ = [
     "GRI_MAX_LAG_DEG",
     "GRI_MAX_LAG_THETA",
+    "FrozenStability",
+    "MRACResult",
     "ResetResponse",
     "clegg_df",
     "clegg_integrator",
@@ -50,5 +61,10 @@ __all__ = [
     "fractional_reset_integrator",
     "generalized_reset_df",
     "generalized_reset_integrator",
+    "mit_feedforward",
+    "mit_fractional_model",
+    "mit_frozen_stability",
+    "mit_threshold",
+    "mrac_first_order",
     "reset_response",
 ]

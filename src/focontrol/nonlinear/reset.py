@@ -8,10 +8,10 @@ crosses zero:
   N = 4/(pi w) (1 - j pi/4), |N| = 1.6190/w, arg N = -38.15 deg;
 * the generalized reset integrator (Book §11.3.3, (11.44)-(11.45)) with a
   phase lag tunable from 0 to 51.76 deg for theta in (-pi/2, pi/2)
-  (docs/errata.md, E11.6);
+  (docs/errata.md, E11.8);
 * the fractional reset integrator (Book §11.3.4): I^alpha x re-referenced
   to zero at each zero crossing, output (11.48) and describing function
-  (11.49)-(11.50) as corrected in docs/errata.md, E11.7-E11.8.
+  (11.49)-(11.50) as corrected in docs/errata.md, E11.9-E11.10.
 
 Each is a discrete ``focontrol.sim``-style block
 (:class:`control.NonlinearIOSystem`, signals by name). Between two samples
@@ -147,7 +147,7 @@ def generalized_reset_df(omega: float, theta: float) -> complex:
     References
     ----------
     Book §11.3.3, eqs. (11.44)-(11.45), Fig. 11.16, with docs/errata.md,
-    E11.6 (the range of the lag).
+    E11.8 (the range of the lag).
     """
     w = _omega(omega)
     th = _theta(theta)
@@ -181,7 +181,7 @@ def fractional_reset_df(omega: float, alpha: float) -> complex:
 
     References
     ----------
-    Book §11.3.4, eqs. (11.46)-(11.50), with docs/errata.md, E11.7-E11.8.
+    Book §11.3.4, eqs. (11.46)-(11.50), with docs/errata.md, E11.9-E11.10.
     """
     w = _omega(omega)
     a = _alpha(alpha)
@@ -442,7 +442,7 @@ def generalized_reset_integrator(
     References
     ----------
     Book §11.3.3, eqs. (11.44)-(11.45), Figs. 11.15-11.16, with
-    docs/errata.md, E11.6.
+    docs/errata.md, E11.8.
     """
     return _block(_device("generalized", dt, theta, 1.0, (1.0, 2.0), 1), inputs, outputs, name)
 
@@ -491,14 +491,14 @@ def fractional_reset_integrator(
     Notes
     -----
     The re-referencing of (11.48) drops the decaying term of the causal
-    fractional integral on purpose (docs/errata.md, E11.9). Accuracy is
+    fractional integral on purpose (docs/errata.md, E11.11). Accuracy is
     that of the Oustaloup filter inside [wb, wh] (about 0.5 deg of phase for
     N = 5 on four decades) plus O(dt^2) from Tustin. O(N^2) per sample.
 
     References
     ----------
     Book §11.3.4, eqs. (11.46)-(11.50), Fig. 11.17, with docs/errata.md,
-    E11.7-E11.9; Book §12.1 (Oustaloup filter).
+    E11.9-E11.11; Book §12.1 (Oustaloup filter).
     """
     return _block(_device("fractional", dt, 0.0, alpha, (wb, wh), N), inputs, outputs, name)
 
