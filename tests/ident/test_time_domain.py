@@ -26,9 +26,9 @@ def test_fofopdt_recovered_from_own_simulation() -> None:
     t, u, y = _data(TRUE)
     r = fit_fotf_time(t, u, y, structure="fofopdt")
     assert r.success, r.message
-    for k, v in TRUE.items():
-        assert r.params[k] == pytest.approx(v, rel=1e-7), k
-    assert r.cost < 1e-14
+    for k, v in TRUE.items():  # measured: 5e-14
+        assert r.params[k] == pytest.approx(v, rel=1e-10), k
+    assert r.cost < 1e-20
     assert set(r.ci) == set(TRUE) and r.level == 0.95
 
 
@@ -40,9 +40,10 @@ def test_fofopdt_against_exact_mittag_leffler_response() -> None:
     y = np.r_[np.zeros(140), y[:-140]]  # L = 0.7 = 140 h
     r = fit_fotf_time(t, np.ones_like(t), y, structure="fofopdt")
     assert r.success, r.message
-    # the O(h^2) simulation error biases the estimates by about the same order
+    # the O(h^2) simulation error (h = 5e-3) biases the estimates by about
+    # the same order: measured 2e-6
     for k, v in TRUE.items():
-        assert r.params[k] == pytest.approx(v, rel=1e-4), k
+        assert r.params[k] == pytest.approx(v, rel=1e-5), k
 
 
 def test_model_and_params_agree() -> None:
