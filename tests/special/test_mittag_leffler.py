@@ -167,6 +167,28 @@ def test_mittag_leffler_series_does_not_stop_at_a_zero_of_rgamma(
     _check(z, complex(got), ref, f"E_{alpha},{beta}")
 
 
+@pytest.mark.parametrize(
+    ("z", "alpha", "beta", "gamma"),
+    [
+        pytest.param(cmath.exp(1j * math.pi / 4), 0.25, 1.0, 3.0, id="issue-0.25-on-ray"),
+        pytest.param(-3.0, 1.0, 1.0, 3.0, id="issue-alpha1-axis"),
+        pytest.param(1j, 0.5, 1.0, 3.0, id="issue-0.5-on-ray"),
+        pytest.param(-3.2, 1.0, 1.0, 3.0, id="sweep-alpha1-axis"),
+        pytest.param(-6.6, 1.0, 0.5, 2.0, id="alpha1-axis-gamma2"),
+        pytest.param(4.0 * cmath.exp(0.9j * math.pi), 0.9, 1.0, 3.0, id="0.9-on-ray"),
+        pytest.param(1.5 * cmath.exp(-0.45j * math.pi), 0.45, 0.45, 2.0, id="0.45-lower-ray"),
+    ],
+)
+def test_mittag_leffler_gamma_above_one_on_the_cut_rays(
+    z: complex, alpha: float, beta: float, gamma: float
+) -> None:
+    """Issue 10 item 7: a pole of order gamma > 1 on the branch cut (arg z = +-alpha pi)
+    gave 4e-13 relative (E^3_{0.25,1}(e^{i pi/4}), E^3_{1,1}(-3), E^3_{0.5,1}(i))."""
+    ref = ml_ref(z, alpha, beta, gamma)
+    got = mittag_leffler(z if isinstance(z, complex) else float(z), alpha, beta, gamma)
+    _check(z, complex(got), ref, f"E^{gamma}_{alpha},{beta}")
+
+
 def test_mittag_leffler_recurrence_in_beta() -> None:
     """E_{a,b}(z) = 1/Gamma(b) + z E_{a,a+b}(z) (series identity), dense in z."""
     z = np.linspace(-40, 8, 241)
@@ -226,10 +248,11 @@ def test_mittag_leffler_deriv_k0_and_exp() -> None:
     z = np.linspace(-20, 5, 51)
     np.testing.assert_allclose(mittag_leffler_deriv(z, 0.7, 1.2, 0), mittag_leffler(z, 0.7, 1.2))
     # alpha = 1, z < 0 puts a pole of order k + 1 on the branch cut (arg z = alpha pi):
-    # the documented weak spot, 2e-13 for k = 2 and about 1e-11 for k = 4
-    for k, rtol in ((1, 1e-13), (2, 3e-13), (4, 2e-11)):
+    # the recurrence in gamma gives full accuracy up to k = 2 (was 1.4e-10 relative at
+    # z = -20 for k = 1); k = 4 needs E_{1,5}, beyond the node budget: about 1e-11
+    for k, rtol in ((1, 4e-15), (2, 4e-15), (4, 2e-11)):
         got = mittag_leffler_deriv(z, 1.0, 1.0, k)
-        np.testing.assert_allclose(got, np.exp(z), rtol=rtol, atol=1e-15)
+        np.testing.assert_allclose(got, np.exp(z), rtol=rtol, atol=0.0)
 
 
 def test_mittag_leffler_deriv_large_axis() -> None:
@@ -394,9 +417,10 @@ def test_mittag_leffler_dense_sweep() -> None:
             continue
         tol = RTOL * abs(ref) + ATOL
         if g > 1 and abs(cmath.phase(complex(z))) >= 0.9 * a * math.pi:
-            # documented weak spot: a pole of order gamma on (or next to) the branch
-            # cut arg z = +-alpha pi; the sweep found errors up to 10x the target there
-            tol *= 20
+            # remaining weak spot: a pole of order gamma next to (not on) the branch cut
+            # arg z = +-alpha pi at |z| ~ 15 (alpha ~ 0.75, gamma = 3): up to 7x the target
+            # (was 10x on and next to the rays before the recurrence in gamma)
+            tol *= 8
         if abs(got - ref) > tol:
             failures.append((z, a, b, g, got, ref))
     assert not failures, failures[:10]

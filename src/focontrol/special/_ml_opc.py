@@ -561,10 +561,10 @@ def opc_eval(
     sing, phis, _cut_pole = _singularities(lam, alpha)
     m_int = gamma == round(gamma)
     p0_plain = max(0.0, -2.0 * (alpha * gamma - beta + 1.0))
-    # Known weakness (documented): a pole of order gamma > 1 on the cut (arg lam
-    # = +-alpha pi, e.g. alpha = 1 and lam < 0) is not reflected in the contour
-    # design; raising the origin's strength makes the right-unbounded design fail,
-    # so the plain strength is kept (errors up to ~1e-11 for gamma = 5).
+    # Known weakness: a pole of order gamma > 1 on the cut (arg lam = +-alpha pi,
+    # e.g. alpha = 1 and lam < 0) is not reflected in the contour design; raising
+    # the origin's strength makes the right-unbounded design fail, so the plain
+    # strength is kept. The caller lowers gamma by the recurrence there instead.
     p0 = np.full(n, p0_plain)
     log_tol = st.log_tol
     pending = np.arange(n)

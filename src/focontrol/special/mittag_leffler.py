@@ -31,9 +31,16 @@ __all__ = [
 ]
 
 _OPC = OpcSettings(max_nodes=1500)
+#: half-width, in arg s, of the band around the branch cut where gamma > 1 is
+#: lowered by the recurrence in gamma
+_CUT_BAND = 0.1 * math.pi
+#: relative error bound below which the recurrence in gamma is preferred
+_REC_ACCEPT = 5e-13
 #: the contour aims at 1e-15; a warning is due only when the node budget forces a
 #: tolerance looser than the documented accuracy (1e-13 relative)
-_WARN_LOG_TOL = math.log(1e-13)
+_NOMINAL_TOL = 1e-15
+_EPS = float(np.finfo(np.float64).eps)
+_WARN_TOL = 1e-13
 
 
 def _series_radius(alpha: float) -> float:
@@ -64,9 +71,16 @@ def _finish(values: ComplexArray, shape: tuple[int, ...], scalar: bool, real: bo
 
 def _prabhakar(
     z: ComplexArray, alpha: float, beta: float, gamma: float, real: bool
-) -> ComplexArray:
-    """E^gamma_{alpha,beta} on a flat complex array (parameters already checked)."""
+) -> tuple[ComplexArray, FloatArray, FloatArray]:
+    """E^gamma_{alpha,beta} on a flat complex array (parameters already checked).
+
+    Returns the values, per point the tolerance met (1e-15 nominal; the
+    contour integration reports a looser one where its node budget ran out),
+    and an estimated bound on the absolute error.
+    """
     out = np.empty(z.shape, dtype=np.complex128)
+    tol = np.full(z.shape, _NOMINAL_TOL)
+    err = np.zeros(z.shape)
     nan = np.isnan(z)
     out[nan] = np.nan
     inf = np.isinf(z) & ~nan
@@ -74,34 +88,51 @@ def _prabhakar(
         out[inf] = _at_infinity(z[inf], alpha, beta, gamma)
     todo = np.nonzero(~(nan | inf))[0]
     if todo.size == 0:
-        return out
+        return out, tol, err
     zz = z[todo]
     if alpha == 1.0 and beta == 1.0 and gamma == 1.0:
         with np.errstate(over="ignore", invalid="ignore"):
             out[todo] = np.exp(zz)
-        return out
+        err[todo] = _EPS * np.abs(out[todo])
+        return out, tol, err
     # huge |z|: asymptotic expansions, evaluated in logarithms (no overflow)
     huge = asym_applies(zz, alpha)
     if huge.any():
         hidx = np.nonzero(huge)[0]
         val_h, ok_h = asym_eval(zz[hidx], alpha, beta, gamma)
         out[todo[hidx[ok_h]]] = val_h[ok_h]
+        err[todo[hidx[ok_h]]] = _NOMINAL_TOL * np.abs(val_h[ok_h])
         keep = np.ones(zz.shape, dtype=bool)
         keep[hidx[ok_h]] = False
         todo, zz = todo[keep], zz[keep]
         if todo.size == 0:
-            return out
+            return out, tol, err
     # power series where it is both convergent enough and free of cancellation
     radius = _series_radius(alpha)
     small = np.abs(zz) <= radius
     rest = np.ones(zz.shape, dtype=bool)
     if small.any():
         coeffs = series_coefficients(alpha, beta, gamma, radius)
-        val, err = series_eval(zz[small], coeffs)
-        ok = err <= 4e-14 * np.abs(val) + 1e-17
+        val, s_err = series_eval(zz[small], coeffs)
+        ok = s_err <= 4e-14 * np.abs(val) + 1e-17
         idx = np.nonzero(small)[0][ok]
         out[todo[idx]] = val[ok]
+        err[todo[idx]] = s_err[ok]
         rest[idx] = False
+    if gamma > 1.0 and rest.any():
+        # next to the rays arg z = +-alpha pi a root sits on the branch cut, where
+        # the integrand has a pole (branch point) of order gamma that the contour
+        # design does not see: lower gamma to at most 1 by the recurrence, unless
+        # a lowered function itself needs more nodes than the budget
+        near = rest & _near_cut(zz, alpha)
+        if near.any():
+            nidx = np.nonzero(near)[0]
+            val_r, err_r = _gamma_recurrence(zz[nidx], alpha, beta, gamma, real)
+            # kept only where the recurrence does not cancel (bound well inside 1e-13)
+            good = err_r <= _REC_ACCEPT * np.abs(val_r) + 1e-16
+            out[todo[nidx[good]]] = val_r[good]
+            err[todo[nidx[good]]] = err_r[good]
+            rest[nidx[good]] = False
     ridx = np.nonzero(rest)[0]
     if ridx.size:
         val, achieved = opc_eval(zz[ridx], alpha, beta, gamma, real, _OPC)
@@ -111,17 +142,62 @@ def _prabhakar(
                 "mittag_leffler: the contour integration found no admissible contour "
                 f"for z={bad}, alpha={alpha}, beta={beta}, gamma={gamma}"
             )
-        loose = achieved > _WARN_LOG_TOL + 1e-9
-        if loose.any():
-            worst = float(np.exp(achieved.max()))
-            warnings.warn(
-                f"mittag_leffler: at {int(loose.sum())} point(s) the contour integration "
-                f"met only a tolerance of {worst:.1e} (node budget reached)",
-                AccuracyWarning,
-                stacklevel=3,
-            )
         out[todo[ridx]] = val
-    return out
+        tol[todo[ridx]] = np.exp(achieved)
+        err[todo[ridx]] = np.exp(achieved) * (1.0 + np.abs(val))
+    return out, tol, err
+
+
+def _warn_loose(tol: FloatArray) -> None:
+    """AccuracyWarning where the node budget forced a tolerance looser than documented."""
+    loose = tol > _WARN_TOL * (1.0 + 1e-9)
+    if loose.any():
+        warnings.warn(
+            f"mittag_leffler: at {int(loose.sum())} point(s) the contour integration "
+            f"met only a tolerance of {float(tol.max()):.1e} (node budget reached)",
+            AccuracyWarning,
+            stacklevel=3,
+        )
+
+
+def _near_cut(z: ComplexArray, alpha: float) -> np.ndarray:
+    """Points whose nearest root s_j of s^alpha = z is within _CUT_BAND of arg s = +-pi."""
+    th = np.angle(z)
+    two_pi = 2.0 * math.pi
+    d = np.minimum(
+        np.abs(np.remainder(th - alpha * math.pi + math.pi, two_pi) - math.pi),
+        np.abs(np.remainder(th + alpha * math.pi + math.pi, two_pi) - math.pi),
+    )
+    return np.asarray(d <= alpha * _CUT_BAND)
+
+
+def _gamma_recurrence(
+    z: ComplexArray, alpha: float, beta: float, gamma: float, real: bool
+) -> tuple[ComplexArray, FloatArray]:
+    """E^gamma_{alpha,beta} from E^g0_{alpha,beta-i}, g0 = gamma - n in (0, 1], i = 0..n.
+
+    Returns the values and a bound on their error propagated from the lowered
+    values (large where the recurrence cancels).
+
+    alpha g E^{g+1}_{alpha,b} = E^g_{alpha,b-1} + (1 - b + alpha g) E^g_{alpha,b}
+    (Prabhakar's recurrence; the same one the branch-cut integrals use).
+    """
+    n = math.ceil(gamma) - 1
+    g = gamma - n
+    parts = [_prabhakar(z, alpha, beta - i, g, real) for i in range(n + 1)]
+    tol = np.max([t for _, t, _ in parts], axis=0)
+    vals = [v for v, _, _ in parts]
+    # error bounds of the lowered values, carried along
+    errs = [e for _, _, e in parts]
+    for _ in range(n):
+        c = [abs(1.0 - (beta - i) + alpha * g) for i in range(len(vals) - 1)]
+        vals = [
+            (vals[i + 1] + (1.0 - (beta - i) + alpha * g) * vals[i]) / (alpha * g)
+            for i in range(len(vals) - 1)
+        ]
+        errs = [(errs[i + 1] + c[i] * errs[i]) / (alpha * g) for i in range(len(errs) - 1)]
+        g += 1.0
+    return vals[0], np.asarray(np.where(tol <= _WARN_TOL, errs[0], np.inf), dtype=np.float64)
 
 
 def _at_infinity(z: ComplexArray, alpha: float, beta: float, gamma: float) -> ComplexArray:
@@ -217,6 +293,14 @@ def mittag_leffler(
     is the function's own conditioning, about ``|s_j| eps`` relative (the
     phase of e^(s_j)).
 
+    For gamma > 1 next to the rays arg z = +-alpha pi, where a root s_j sits
+    on (or near) the branch cut and the integrand has a pole of order gamma
+    there, gamma is lowered to at most 1 by Prabhakar's recurrence
+    ``alpha g E^{g+1}_{alpha,b} = E^g_{alpha,b-1} + (1 - b + alpha g)
+    E^g_{alpha,b}`` wherever its propagated error bound is small (kept
+    otherwise: the contour value); the remaining error there is at most about
+    7e-13 (alpha near 0.75, |z| ~ 15, gamma = 3, just off the ray).
+
     Tested accuracy against mpmath at 40 digits, ``|error| <= 1e-13 |E| +
     1e-15``, for alpha in [0.1, 2.5], beta in {alpha, 0.5, 1, 2}, gamma in
     {0.5, 1, 2, 3}, real z in [-60, 10] and complex |z| <= 50 on all rays;
@@ -244,7 +328,8 @@ def mittag_leffler(
     g = check_real("gamma", gamma, gt=0.0)
     zc, scalar, real = _as_z(z)
     flat = zc.reshape(-1)
-    vals = _prabhakar(flat, a, b, g, real)
+    vals, tol, _ = _prabhakar(flat, a, b, g, real)
+    _warn_loose(tol)
     return _finish(vals, zc.shape, scalar, real)  # type: ignore[no-any-return]
 
 
@@ -285,9 +370,10 @@ def mittag_leffler_deriv(
     Prabhakar function with an integer third parameter, whose Laplace
     transform ``s^(alpha - beta) / (s^alpha - z)^(k+1)`` has poles of order
     k + 1 (closed-form residues). Same O(N) cost as :func:`mittag_leffler`
-    and the same accuracy, except on the rays arg z = +-alpha pi (e.g. alpha =
-    1, z < 0), where the pole of order k + 1 sits on the branch cut: there the
-    relative error grows with k (about 2e-13 for k = 2, 1e-11 for k = 4).
+    and the same accuracy. On the rays arg z = +-alpha pi (e.g. alpha = 1,
+    z < 0) the pole of order k + 1 sits on the branch cut; the recurrence in
+    the third parameter keeps full accuracy there up to k = 2, while k >= 4
+    with alpha k + beta large falls back to the contour (about 1e-11).
 
     References
     ----------
@@ -306,7 +392,8 @@ def mittag_leffler_deriv(
     kk = check_int("k", k, ge=0)
     zc, scalar, real = _as_z(z)
     flat = zc.reshape(-1)
-    vals = _prabhakar(flat, a, a * kk + b, float(kk + 1), real)
+    vals, tol, _ = _prabhakar(flat, a, a * kk + b, float(kk + 1), real)
+    _warn_loose(tol)
     if kk:
         fact = float(math.factorial(kk))
         vals.real *= fact  # part by part: a complex product turns inf + 0j into inf + nan j
