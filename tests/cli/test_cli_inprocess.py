@@ -122,6 +122,11 @@ _TUNE_CASES = {
         {"Kss": 10.0, "wc": 5.0, "pm": 50.0, "alpha": "flat", "lag": "literal",
          "alpha_max": 1.5, "x_min": 0.001},
     ),
+    "qft": (
+        ["Q", "--structure", "fopid", "--nh", "1", "--method", "shgo", "--maxiter", "3",
+         "--seed", "4"],
+        {"structure": "fopid", "nh": 1, "method": "shgo", "maxiter": 3, "seed": 4},
+    ),
     "ziegler-nichols": (
         ["1", "2", "3", "--structure", "pid", "--method", "step"],
         {"structure": "pid", "method": "step"},
@@ -132,7 +137,7 @@ _TUNE_CASES = {
 
 def test_tune_cases_cover_every_method_and_keyword() -> None:
     assert set(_TUNE_CASES) == set(METHODS)
-    positional = {"plant", "K", "L", "T", "tau", "callback"}
+    positional = {"plant", "plant_set", "specs", "K", "L", "T", "tau", "callback"}
     for name, m in METHODS.items():
         sig = inspect.signature(getattr(focontrol.design, m.function))
         kwargs = set(sig.parameters) - positional
@@ -141,8 +146,15 @@ def test_tune_cases_cover_every_method_and_keyword() -> None:
 
 
 @pytest.mark.parametrize("name", sorted(_TUNE_CASES))
-def test_tune_options_reach_the_function(name: str, monkeypatch, capsys) -> None:
+def test_tune_options_reach_the_function(name: str, monkeypatch, capsys, tmp_path) -> None:
     argv, expected = _TUNE_CASES[name]
+    problem = tmp_path / "problem.json"
+    problem.write_text(json.dumps({
+        "model": "{k}*exp(-5s)/({tau}s+1)", "intervals": {"k": [2, 9.8], "tau": [380, 1200]},
+        "nominal": {"k": 3.13, "tau": 433.33}, "n_grid": 2,
+        "specs": {"omega": [0.001, 0.01], "wc": 0.01, "pm": 50},
+    }))  # fmt: skip
+    argv = [str(problem) if a == "Q" else a for a in argv]
     m = METHODS[name]
     calls = []
     ctl = foc.fopid(1.0, 1.0, 0.0, 1.0, 1.0)
@@ -159,6 +171,9 @@ def test_tune_options_reach_the_function(name: str, monkeypatch, capsys) -> None
     assert kwargs == expected
     if m.plant == "model":
         assert args == (foc.fotf(G),)
+    elif m.plant == "qft":
+        ps, specs = args
+        assert len(ps) == 5 and specs.wc == 0.01
     else:
         assert args == tuple(float(a) for a in argv[: len(args)])
         assert len(args) == (3 if m.plant == "fopdt" else 2)

@@ -55,8 +55,8 @@ class TuneMethod:
     function : str
         Name in :mod:`focontrol.design`.
     plant : str
-        ``"model"`` (PLANT argument), ``"fopdt"`` (K L T) or ``"motion"``
-        (K TAU).
+        ``"model"`` (PLANT argument), ``"fopdt"`` (K L T), ``"motion"``
+        (K TAU) or ``"qft"`` (a JSON problem file: uncertain plant and specs).
     help : str
         One-line description (book section).
     options : tuple
@@ -224,6 +224,19 @@ METHODS: dict[str, TuneMethod] = {
         ),
         '"1.4*exp(-0.05s)/(s*(0.7s+1))" --wc 2.3 --pm 60 --d 6 --delays 0.1 0.04',
     ),
+    "qft": TuneMethod(
+        "tune_qft",
+        "qft",
+        "QFT: least high-frequency gain subject to the bounds of a plant set (Book §10.2)",
+        (
+            _Opt("--structure", "structure", _STRUCT.format("follc or fopid"), type=str),
+            _Opt("--nh", "nh", "roll-off order (default 2)", type=positive_int),
+            _Opt("--method", "method", "differential_evolution, dual_annealing or shgo", type=str),
+            _Opt("--maxiter", "maxiter", "optimizer iterations (default 200)", type=positive_int),
+            _Opt("--seed", "seed", "random seed (default 0)", type=positive_int),
+        ),
+        "problem.json --maxiter 20",
+    ),
     "ziegler-nichols": TuneMethod(
         "ziegler_nichols",
         "fopdt",
@@ -268,6 +281,14 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         )
         if m.plant == "model":
             p.add_argument("plant", metavar="PLANT", help="plant model (string or JSON file)")
+        elif m.plant == "qft":
+            p.add_argument(
+                "plant",
+                metavar="PROBLEM",
+                help='JSON file {"model": "{k}*exp(-5s)/({tau}s+1)", "intervals": {"k": [2, '
+                '9.8], ...}, "nominal": {...}, "n_grid": 3, "specs": {"omega": [...], "wc": ..., '
+                '"pm": ..., "noise": [W, A], "disturbance": [W, B], "stability": M}}',
+            )
         elif m.plant == "fopdt":
             p.add_argument(
                 "plant",
@@ -313,6 +334,28 @@ def _fopdt(words: list[str]) -> list[Any]:
         raise CLIError(f"K L T: {exc}") from exc
 
 
+def _qft_problem(path: str) -> list[Any]:
+    """[PlantSet, QFTSpecs] from the JSON problem file of ``tune qft``."""
+    from .. import design
+    from ..lti import fotf
+
+    try:
+        data = json.loads(Path(path).read_text())
+        model = str(data["model"])
+        ps = design.uncertain_plant(
+            lambda **v: fotf(model.format(**v)),
+            data["intervals"],
+            nominal=data.get("nominal"),
+            n_grid=int(data.get("n_grid", 3)),
+        )
+        specs = design.QFTSpecs(**data["specs"])
+    except OSError as exc:
+        raise CLIError(f"PROBLEM: cannot read {path!r}: {exc.strerror or exc}") from exc
+    except (KeyError, TypeError, ValueError) as exc:
+        raise CLIError(f"PROBLEM: {exc}") from exc
+    return [ps, specs]
+
+
 def _text(name: str, res: Any) -> str:
     lines = [
         f"method      {name}",
@@ -339,6 +382,8 @@ def run(args: argparse.Namespace) -> int:
     elif m.plant == "fopdt":
         head = _fopdt(args.plant)
         plant = head[0] if len(head) == 1 else None
+    elif m.plant == "qft":
+        head = _qft_problem(args.plant)
     else:
         head = [getattr(args, a) for a, _ in _PLANT_ARGS[m.plant]]
     if m.function == "tune_optimal":

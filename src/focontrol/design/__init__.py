@@ -27,6 +27,8 @@ from .controllers import (
     standard_form,
     tid,
 )
+from .crone import crone1, crone2, nichols_damping
+from .crone3 import CroneController, GeneralizedTemplate, crone3
 from .factor_tf import FactorTF
 from .fmigo import fmigo_rule, ms_circle, tune_fmigo
 from .follc import (
@@ -40,17 +42,28 @@ from .fopd_motion import tune_fopd_motion
 from .fopi_margins import smith_predictor, tune_fopi_margins, tune_smith_predictor
 from .fopid_specs import tune_fopid_specs
 from .optimal import OptimizationProgress, tune_optimal
+from .plant_set import PlantSet, uncertain_plant
+from .qft import QFTBounds, QFTSpecs, qft_bounds, qft_slack
+from .qft_tune import measure_qft, tune_qft
 from .relay import RelayResult, relay_estimate, relay_test
 from .result import TuningResult
 
 __all__: list[str] = [
+    "CroneController",
     "FactorTF",
+    "GeneralizedTemplate",
     "OptimizationProgress",
+    "PlantSet",
+    "QFTBounds",
+    "QFTSpecs",
     "RelayResult",
     "StandardForm",
     "TuningResult",
     "amigo",
     "autotune_fopid",
+    "crone1",
+    "crone2",
+    "crone3",
     "fmigo_rule",
     "follc",
     "follc_alpha_min",
@@ -65,7 +78,11 @@ __all__: list[str] = [
     "from_standard_form",
     "ideal_loop",
     "lead_lag_standard_form",
+    "measure_qft",
     "ms_circle",
+    "nichols_damping",
+    "qft_bounds",
+    "qft_slack",
     "relay_estimate",
     "relay_test",
     "smith_predictor",
@@ -77,6 +94,8 @@ __all__: list[str] = [
     "tune_fopi_margins",
     "tune_fopid_specs",
     "tune_optimal",
+    "tune_qft",
     "tune_smith_predictor",
+    "uncertain_plant",
     "ziegler_nichols",
 ]

@@ -11,10 +11,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..lti.fotf import FOTF
 from .factor_tf import FactorTF
+
+if TYPE_CHECKING:
+    from .crone3 import CroneController
 
 __all__ = ["TuningResult"]
 
@@ -35,10 +38,11 @@ class TuningResult:
 
     Attributes
     ----------
-    controller : FOTF or FactorTF
+    controller : FOTF, FactorTF or CroneController
         The tuned controller C(s) (a :class:`FactorTF` for the lead-lag and
         relay auto-tuned controllers of Book Chapters 8-9, which are real
-        powers of binomials).
+        powers of binomials, and for CRONE 2 and QFT; a
+        :class:`CroneController` for CRONE 3, Book §10.1.3).
     params : dict
         Its parameters, keyed by the argument names of the constructor named
         in the tuning function's docstring (``Kp``, ``Ki``, ``Kd``, ``lam``,
@@ -59,7 +63,7 @@ class TuningResult:
         What was done, or why the specifications could not be met.
     """
 
-    controller: FOTF | FactorTF
+    controller: FOTF | FactorTF | CroneController
     params: dict[str, Any]
     achieved: dict[str, float]
     success: bool
