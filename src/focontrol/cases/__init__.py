@@ -1,10 +1,17 @@
 """focontrol.cases: case-study plants of the book and the paper, with their parameters.
 
+* :func:`buck_converter` -- the DC/DC buck converter of Book Ch. 18 (switched,
+  exact sampled PWM and w-plane models), with its linear and sliding-mode
+  designs in :mod:`focontrol.cases.buck_designs` and
+  :mod:`focontrol.cases.buck_sliding`.
 * :func:`torsional_three_inertia` -- the paper's three-inertia torsional
   plant with gear backlash (Table 1, corrected eq. (30), CDM gains (31)).
 * :func:`lab_canal`, :func:`pk8_canal` -- the hydraulic canals of Book
   Ch. 16; :func:`lab_canal_study`, :func:`pk8_canal_study` reproduce the
   FPI/PI/PID designs, Table 16.1 and the Smith-predictor family.
+* :func:`flexible_arm` -- the single-link flexible robot of Book Ch. 15;
+  :func:`flexible_arm_study` reproduces its FO derivative design, the
+  Lemma 15.1 spillover test and the digital s^0.85.
 * :mod:`focontrol.cases.paper_pidk` -- the paper's PID^k backlash
   experiment (§5.5, Figs. 12-19): ``run_experiment``.
 * :func:`position_servo`, :func:`velocity_servo` -- the servo platform of
@@ -15,6 +22,13 @@
 
 from __future__ import annotations
 
+from .buck import (
+    BuckConverter,
+    BuckParams,
+    buck_converter,
+    fit_inductor_resistance,
+    printed_state_matrix,
+)
 from .canal import (
     CanalPlants,
     LabCanalStudy,
@@ -25,6 +39,14 @@ from .canal import (
     pk8_canal,
     pk8_canal_study,
     simulate_canal_loop,
+)
+from .flexible_arm import (
+    PRINTED_RD,
+    FlexibleArm,
+    FlexibleArmStudy,
+    beam_mode_frequencies,
+    flexible_arm,
+    flexible_arm_study,
 )
 from .servo import (
     RelayAutotuning,
@@ -38,20 +60,31 @@ from .servo import (
 from .torsional import TorsionalParams, TorsionalPlant, torsional_three_inertia
 
 __all__: list[str] = [
+    "BuckConverter",
+    "BuckParams",
+    "PRINTED_RD",
     "CanalPlants",
+    "FlexibleArm",
+    "FlexibleArmStudy",
     "LabCanalStudy",
     "PK8CanalStudy",
     "RelayAutotuning",
     "ServoDesign",
     "TorsionalParams",
     "TorsionalPlant",
+    "buck_converter",
+    "beam_mode_frequencies",
     "canal_plant",
+    "fit_inductor_resistance",
+    "flexible_arm",
+    "flexible_arm_study",
     "lab_canal",
     "lab_canal_study",
     "pk8_canal",
     "pk8_canal_study",
     "position_servo",
     "position_servo_design",
+    "printed_state_matrix",
     "servo_relay_autotuning",
     "simulate_canal_loop",
     "torsional_three_inertia",
