@@ -47,6 +47,14 @@ from .reset import (
     generalized_reset_integrator,
     reset_response,
 )
+from .smc import (
+    SMCResult,
+    fractional_reaching_time,
+    fractional_surface_margins,
+    integer_reaching_time,
+    simulate_smc,
+    sliding_dynamics,
+)
 
 __all__ = [
     "GRI_MAX_LAG_DEG",
@@ -54,17 +62,23 @@ __all__ = [
     "FrozenStability",
     "MRACResult",
     "ResetResponse",
+    "SMCResult",
     "clegg_df",
     "clegg_integrator",
     "describing_function",
+    "fractional_reaching_time",
     "fractional_reset_df",
     "fractional_reset_integrator",
+    "fractional_surface_margins",
     "generalized_reset_df",
     "generalized_reset_integrator",
+    "integer_reaching_time",
     "mit_feedforward",
     "mit_fractional_model",
     "mit_frozen_stability",
     "mit_threshold",
     "mrac_first_order",
     "reset_response",
+    "simulate_smc",
+    "sliding_dynamics",
 ]
