@@ -191,3 +191,16 @@ def test_solve_linear_fode_rejects_num() -> None:
         solve_linear_fode([1.0, 1.0], [0.5, 0.0], np.ones(11), t, num=[1.0])
     with pytest.raises(ValueError, match="num_orders must be >= 0"):
         solve_linear_fode([1.0, 1.0], [0.5, 0.0], np.ones(11), t, num=[1.0], num_orders=[-0.5])
+
+
+def test_huge_order_span_fails_with_a_clear_reason() -> None:
+    # h**alpha and the order-alpha weights overflow: once a raw "c[0] must be finite"
+    from focontrol import NumericalError
+
+    t = np.linspace(0.0, 1.0, 101)
+    r = foc.solve_linear_fode([1.0, 1.0], [1e5, 0.0], np.ones(101), t)
+    assert not r.success and "not representable in double precision" in r.message
+    with pytest.raises(NumericalError, match=r"order span 100000 .* too large"):
+        foc.step_response(foc.fotf("1/(s^1e5+1)"), t, method="gl")
+    # the exact solution t^a E_{a,a+1}(-t^a) is representable: ~0 on [0, 1]
+    np.testing.assert_allclose(foc.step_response(foc.fotf("1/(s^1e5+1)"), t).outputs, 0.0)

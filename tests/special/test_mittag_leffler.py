@@ -425,3 +425,11 @@ def test_mittag_leffler_dense_sweep() -> None:
             failures.append((z, a, b, g, got, ref))
     assert not failures, failures[:10]
     assert len(unreferenced) <= 0.02 * len(cases), unreferenced[:10]
+
+
+def test_series_of_huge_alpha_stops_at_the_underflow() -> None:
+    # every 1/Gamma(alpha k + beta), k >= 1, underflows: the series is 1/Gamma(beta)
+    # (once the coefficient loop ran until radius**k raised OverflowError)
+    z = np.array([-0.5, 0.3, 0.9j])
+    np.testing.assert_allclose(mittag_leffler(z, 1e5), 1.0, rtol=1e-15)
+    np.testing.assert_allclose(mittag_leffler(z, 1e5, 2.0), 1.0, rtol=1e-15)

@@ -210,6 +210,15 @@ def solve_linear_fode(
         w = lubich_weights(-d, n, p)
         col += ai * h**d * w
         lhs_w.append((ai, d, w))
+    if not np.all(np.isfinite(col)) or col[0] == 0.0:
+        worst = max(deltas, key=abs) if deltas else beta
+        return FodeResult(
+            grid[:1], init[:1].reshape(1, 1), _name(p), False,
+            f"the order span {worst:g} of the equation is too large for step h = {h:g}: "
+            f"h**{worst:g} and the convolution weights of that order are not representable "
+            "in double precision (orders above a few hundred overflow or underflow)",
+            0,
+        )
     rhs = np.zeros(n)
     proper = bool(np.max(g) < beta)
     u_exps = _merge_exponents(range(p - 1), p - 1.0)

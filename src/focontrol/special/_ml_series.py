@@ -9,6 +9,8 @@ the Laplace-transform inversion.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy import special as sc
 
@@ -36,8 +38,11 @@ def series_coefficients(alpha: float, beta: float, gamma: float, radius: float) 
     k = 0
     while True:
         ck = poch * float(sc.rgamma(alpha * k + beta))
+        if ck == 0.0 and k > 0 and alpha * k + beta > 171.0:
+            break  # 1/Gamma underflows here and for every later term (huge alpha)
         out.append(ck)
-        bound = abs(ck) * radius**k
+        log_rk = k * math.log(radius) if radius > 0.0 else -math.inf
+        bound = abs(ck) * math.exp(log_rk) if log_rk < 700.0 else math.inf
         peak = max(peak, bound)
         # a zero of 1/Gamma (alpha k + beta a non-positive integer) is no sign of
         # convergence: only a small non-zero term below its predecessor is
@@ -46,7 +51,7 @@ def series_coefficients(alpha: float, beta: float, gamma: float, radius: float) 
             and k > 2
             and bound < 1e-18 * peak
             and bound <= prev
-            and poch * radius**k < 1e300
+            and math.log(poch) + log_rk < 690.0
         ):
             break
         prev = bound if ck != 0.0 else prev
