@@ -1,4 +1,9 @@
-"""The Python snippets of the user guide run as shown."""
+"""The Python snippets of the user guide run as shown.
+
+Every ```` ```python ```` block of a page runs, in order, in one namespace;
+a ```` ```{code-block} python ```` block (one that starts a cluster or writes
+files, say) is shown but not run.
+"""
 
 from __future__ import annotations
 
