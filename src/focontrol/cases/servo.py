@@ -251,7 +251,7 @@ class RelayAutotuning:
         the model G_1.
     simulated : TuningResult
         :func:`focontrol.design.autotune_fopid` on G_1 with the book's relay
-        settings (d = 6, theta_-1 = 0.1 s, theta_0 = 0.04 s).
+        settings (d = 6, theta(-1) = 0.1 s, theta(0) = 0.04 s).
     """
 
     estimates: dict[str, float]

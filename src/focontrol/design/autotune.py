@@ -214,7 +214,7 @@ def autotune_fopid(
     d : float, default 1
         Relay amplitude, d > 0.
     delays : (float, float), optional
-        Starting artificial delays (theta_-1, theta_0) of the iteration
+        Starting artificial delays (theta(-1), theta(0)) of the iteration
         (9.6); default (0, 0.2/wc).
     hysteresis : float, default 0
         Relay hysteresis, >= 0.

@@ -331,7 +331,7 @@ def relay_test(
         Relay hysteresis epsilon >= 0 (switch at e = +-epsilon).
     delay : float or (float, float), default 0
         The artificial delay theta_a >= 0 (s); with ``wc``, the two starting
-        delays (theta_-1, theta_0) of the iteration (9.6), which must differ.
+        delays (theta(-1), theta(0)) of the iteration (9.6), which must differ.
     wc : float, optional
         Target oscillation frequency, rad/s: the delay is iterated by the
         secant step (9.6) until |w_u - wc| <= tol wc.
@@ -380,7 +380,7 @@ def relay_test(
     References
     ----------
     Book §9.2, Fig. 9.1, eqs. (9.4)-(9.6); §17.3 (the experiment with
-    d = 6, theta_-1 = 0.1 s, theta_0 = 0.04 s).
+    d = 6, theta(-1) = 0.1 s, theta(0) = 0.04 s).
     """
     sim_block = _is_sim_block(plant)
     g: Any = plant if sim_block else as_plant(plant)
@@ -402,7 +402,7 @@ def relay_test(
         tl = check_real("tol", tol, gt=0.0, lt=1.0)
         mi = check_int("max_iter", max_iter, ge=2)
         if not isinstance(delay, tuple) or len(delay) != 2:
-            raise TypeError(f"with wc, delay must be a pair (theta_-1, theta_0), got {delay!r}")
+            raise TypeError(f"with wc, delay must be a pair (theta(-1), theta(0)), got {delay!r}")
         thetas = [
             check_real("delay[0]", delay[0], ge=0.0),
             check_real("delay[1]", delay[1], ge=0.0),
