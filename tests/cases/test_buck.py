@@ -75,3 +75,63 @@ def test_bad_model_arguments(kw: dict[str, float], name: str) -> None:
 def test_bad_duty() -> None:
     with pytest.raises(ValueError, match="duty"):
         buck_converter().sampled_step(np.zeros(2), 1.5)
+
+
+# ---------------------------------------------------------------- (b) linear designs
+
+
+def test_bode_ideal_design_numbers() -> None:
+    from focontrol.cases.buck_designs import bode_ideal_parameters, buck_linear_designs
+
+    kc, lam = bode_ideal_parameters(64.0, 1360.0)
+    assert lam == pytest.approx(1.28889, abs=1e-5)
+    assert kc == pytest.approx(1.1e4, rel=0.01)
+    r = buck_linear_designs()
+    assert r.allpass_phase == pytest.approx(-37.55, abs=0.01)
+    assert r.phi_m_lag == pytest.approx(101.55, abs=0.01)
+    kc2, lam2 = bode_ideal_parameters(r.phi_m_lag, 1360.0)
+    assert lam2 == pytest.approx(0.87, abs=2e-3)
+    assert pytest.approx(532.0, rel=0.01) == 1360.0**0.87
+    assert kc2 == pytest.approx(538.5, rel=1e-3)
+    # w-plane design loops (closed form, tolerance 0.3 deg)
+    assert r.D_o.pm_w == pytest.approx(26.40, abs=0.02)  # printed 26.21 (E18.5)
+    assert r.D_o.wc_w == pytest.approx(1357.9, abs=0.1)
+    assert r.D_1.pm_w == pytest.approx(63.9, abs=1e-9)
+    assert r.D_2.pm_w == pytest.approx(64.17, abs=0.01)  # printed 64.01
+    assert r.D_2.wc_w == pytest.approx(1359.0, abs=0.1)
+    assert r.D_z.pm_w == pytest.approx(63.92, abs=0.03)
+    assert r.D_z.wc_w == pytest.approx(1.31e3, rel=0.005)
+    exact = buck_linear_designs(printed=False)
+    assert exact.D_o.pm_w == pytest.approx(26.44, abs=0.01)
+    assert exact.D_2.pm_w == pytest.approx(64.0, abs=1e-9)
+
+
+def test_digital_loops_equal_their_closed_forms() -> None:
+    # D_o G = K_c s^-lam z^-1 and D_2 G = K_c2 s^-lam2 z^-1 (all-pass = z^-1 under
+    # Tustin); the digital margins stay within 0.1 deg of the design loops at
+    # the warped crossover; D_1's closed loop is L0 z^-1 / (1 + L0).
+    from focontrol.cases.buck_designs import buck_linear_designs
+
+    r = buck_linear_designs()
+    assert r.D_o.pm_z == pytest.approx(r.D_o.pm_w, abs=0.1)
+    assert r.D_2.pm_z == pytest.approx(r.D_2.pm_w, abs=0.1)
+    assert r.D_o.wc_z == pytest.approx(4e3 * np.arctan(r.D_o.wc_w / 4e3), rel=2e-3)
+    # forward-rectangular integrator of D(z): extra lag omega T/2
+    assert r.D_z.pm_z == pytest.approx(r.D_z.pm_w - np.degrees(r.D_z.wc_z * 0.5e-3 / 2), abs=0.5)
+    w = np.geomspace(10.0, 6000.0, 40)
+    lo = r.D_o.loop.frequency_response(w)
+    l1 = r.D_1.loop.frequency_response(w)
+    q = np.exp(-1j * w * 0.5e-3)
+    l0 = lo / q
+    np.testing.assert_allclose(l1, l0 * q / (1 + l0 * (1 - q)), rtol=1e-8)
+
+
+def test_linear_design_bad_input() -> None:
+    from focontrol.cases.buck_designs import bode_ideal_parameters, buck_linear_designs
+
+    with pytest.raises(ValueError, match="phi_m"):
+        bode_ideal_parameters(190.0, 1.0)
+    with pytest.raises(ValueError, match="omega_c"):
+        buck_linear_designs(omega_c=1e5)
+    with pytest.raises(TypeError, match="model"):
+        buck_linear_designs("buck")  # type: ignore[arg-type]

@@ -12,6 +12,9 @@
 * :func:`flexible_arm` -- the single-link flexible robot of Book Ch. 15;
   :func:`flexible_arm_study` reproduces its FO derivative design, the
   Lemma 15.1 spillover test and the digital s^0.85.
+* :func:`randles_circuit`, :func:`piezo_beam` -- the identification cases
+  of Book §14.3-§14.4; :func:`randles_study`, :func:`piezo_beam_study` fit
+  them with :func:`focontrol.ident.fit_fotf_frequency`.
 * :mod:`focontrol.cases.paper_pidk` -- the paper's PID^k backlash
   experiment (§5.5, Figs. 12-19): ``run_experiment``.
 * :func:`position_servo`, :func:`velocity_servo` -- the servo platform of
@@ -28,6 +31,12 @@ from .buck import (
     buck_converter,
     fit_inductor_resistance,
     printed_state_matrix,
+)
+from .buck_designs import (
+    BuckLinearDesign,
+    BuckLinearDesigns,
+    bode_ideal_parameters,
+    buck_linear_designs,
 )
 from .canal import (
     CanalPlants,
@@ -48,6 +57,8 @@ from .flexible_arm import (
     flexible_arm,
     flexible_arm_study,
 )
+from .piezo_beam import PiezoBeamStudy, piezo_beam, piezo_beam_study
+from .randles import RandlesCircuit, RandlesStudy, randles_circuit, randles_study
 from .servo import (
     RelayAutotuning,
     ServoDesign,
@@ -60,31 +71,42 @@ from .servo import (
 from .torsional import TorsionalParams, TorsionalPlant, torsional_three_inertia
 
 __all__: list[str] = [
-    "BuckConverter",
-    "BuckParams",
     "PRINTED_RD",
+    "BuckConverter",
+    "BuckLinearDesign",
+    "BuckLinearDesigns",
+    "BuckParams",
     "CanalPlants",
     "FlexibleArm",
     "FlexibleArmStudy",
     "LabCanalStudy",
     "PK8CanalStudy",
+    "PiezoBeamStudy",
+    "RandlesCircuit",
+    "RandlesStudy",
     "RelayAutotuning",
     "ServoDesign",
     "TorsionalParams",
     "TorsionalPlant",
-    "buck_converter",
     "beam_mode_frequencies",
+    "bode_ideal_parameters",
+    "buck_converter",
+    "buck_linear_designs",
     "canal_plant",
     "fit_inductor_resistance",
     "flexible_arm",
     "flexible_arm_study",
     "lab_canal",
     "lab_canal_study",
+    "piezo_beam",
+    "piezo_beam_study",
     "pk8_canal",
     "pk8_canal_study",
     "position_servo",
     "position_servo_design",
     "printed_state_matrix",
+    "randles_circuit",
+    "randles_study",
     "servo_relay_autotuning",
     "simulate_canal_loop",
     "torsional_three_inertia",
