@@ -31,9 +31,10 @@ __all__ = [
 ]
 
 _OPC = OpcSettings(max_nodes=1500)
-#: half-width, in arg s, of the band around the branch cut where gamma > 1 is
-#: lowered by the recurrence in gamma
-_CUT_BAND = 0.1 * math.pi
+#: half-width, in arg s (radians), of the band around the branch cut where
+#: gamma > 1 is lowered by the recurrence in gamma (measured: farther off the
+#: ray the contour value is the better one)
+_CUT_BAND = 0.03
 #: relative error bound below which the recurrence in gamma is preferred
 _REC_ACCEPT = 5e-13
 #: the contour aims at 1e-15; a warning is due only when the node budget forces a
@@ -293,9 +294,9 @@ def mittag_leffler(
     is the function's own conditioning, about ``|s_j| eps`` relative (the
     phase of e^(s_j)).
 
-    For gamma > 1 next to the rays arg z = +-alpha pi, where a root s_j sits
-    on (or near) the branch cut and the integrand has a pole of order gamma
-    there, gamma is lowered to at most 1 by Prabhakar's recurrence
+    For gamma > 1 on the rays arg z = +-alpha pi (within 0.03 alpha), where
+    a root s_j sits on (or next to) the branch cut and the integrand has a
+    pole of order gamma there, gamma is lowered to at most 1 by Prabhakar's recurrence
     ``alpha g E^{g+1}_{alpha,b} = E^g_{alpha,b-1} + (1 - b + alpha g)
     E^g_{alpha,b}`` wherever its propagated error bound is small (kept
     otherwise: the contour value); the remaining error there is at most about
