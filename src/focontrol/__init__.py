@@ -151,7 +151,7 @@ _LAZY: dict[str, tuple[str, ...]] = {
         "parse_fotf",
         "series",
     ),
-    "plot": ("root_locus_plot",),
+    "plot": ("nichols_bounds_plot", "root_locus_plot"),
     "realtime": ("FOPIDController",),
 }
 
@@ -260,7 +260,7 @@ if TYPE_CHECKING:
         parse_fotf,
         series,
     )
-    from .plot import root_locus_plot
+    from .plot import nichols_bounds_plot, root_locus_plot
     from .realtime import FOPIDController
     from .sweep import sweep
 

@@ -81,6 +81,16 @@ def _hf(C: FactorTF, g: Any) -> tuple[float, float]:
     return n, k
 
 
+def _low_order(C: FactorTF) -> float:
+    """n with C ~ k s^-n as s -> 0 (the integrator order of the loop, plants type 0)."""
+    n, _k = C.low_frequency()
+    if C.rest is not None:
+        from ._factor_loop import low_frequency
+
+        n, _k = low_frequency(C)
+    return n
+
+
 def _unpack(structure: str, z: FloatArray) -> dict[str, float]:
     out = {}
     for (nm, _lo, _hi, lg), v in zip(_STRUCT[structure], z, strict=True):
@@ -109,7 +119,7 @@ class _Problem:
         self.ps, self.specs, self.structure, self.nh = ps, specs, structure, nh
         wc = specs.wc if specs.wc is not None else float(np.sqrt(specs.omega[0] * specs.omega[-1]))
         self.wref = wc
-        wpm = wc * np.logspace(-2, 4, 480)
+        wpm = wc * np.logspace(-4, 4, 720)
         self.wpm = wpm
         self.tpl_pm = ps.template(wpm)
         self.wn = (specs.noise[0] * np.logspace(0, 3, 40)) if specs.noise else None
@@ -144,6 +154,11 @@ class _Problem:
                 v += max(0.0, -float(np.asarray(s).ravel()[0]))
         Cw = np.asarray(C(1j * self.wpm))[:, None]
         L = Cw * self.tpl_pm
+        # Nyquist on the grid (open loops stable): unstable closed loops count fully
+        n_low = _low_order(C)
+        ph = np.unwrap(np.angle(1.0 + L), axis=0)
+        z = -(2.0 * (ph[-1] - ph[0]) - n_low * np.pi) / (2.0 * np.pi)
+        v += 10.0 * float(np.sum(np.abs(np.round(z)) > 0))
         if sp.pm is not None:
             mag = np.abs(L)
             cross = (mag[:-1] - 1.0) * (mag[1:] - 1.0) <= 0

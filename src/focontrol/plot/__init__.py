@@ -16,10 +16,12 @@ from __future__ import annotations
 from ._freq import bode_plot, nichols_plot, nyquist_plot
 from ._rlocus import root_locus_plot
 from ._sigma import singular_values_plot
+from .qft_nichols import nichols_bounds_plot
 from .sweep_figures import pidk_heatmap, robustness_histograms
 
 __all__ = [
     "bode_plot",
+    "nichols_bounds_plot",
     "nichols_plot",
     "nyquist_plot",
     "pidk_heatmap",
