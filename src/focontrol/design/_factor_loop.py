@@ -151,7 +151,13 @@ def nyquist_unstable(L: FactorTF, wref: float) -> float:
 
 
 def measure_factor_loop(L: FactorTF, wc: float | None = None) -> dict[str, float]:
-    """stable, gm, pm, wcg, wcp, flatness, ms, mt of the loop L (see module docstring)."""
+    """stable, gm, pm, wcg, wcp, flatness, ms, mt of the loop L (see module docstring).
+
+    Ms and Mt: the band maximum over [1e-4, 1e4] wc refined by a bounded
+    search, and the limits at 1e14 wc (S) and 1e-14 wc (T). A phase
+    crossover at omega = 0 (a loop whose phase starts at -180 deg) is not
+    reported in ``gm``.
+    """
     wref = wc if wc is not None else 1.0
     wg, wp = crossovers(L, wref)
     out: dict[str, float] = {}
@@ -193,8 +199,16 @@ def measure_factor_loop(L: FactorTF, wc: float | None = None) -> dict[str, float
             Lw = L(1j * w)
             return np.asarray(Lw / (1.0 + Lw))
 
-        out["ms"] = 10 ** (band_max_db(S, wref * 1e-4, "above", 8.0, tau)[0] / 20.0)
-        out["mt"] = 10 ** (band_max_db(T, wref * 1e-4, "above", 8.0, tau)[0] / 20.0)
+        # the band maximum, and the far end (|S| -> 1 slowly for a loop ~ s^-0.5)
+        far = np.array([wref * 1e14])
+        out["ms"] = max(
+            10 ** (band_max_db(S, wref * 1e-4, "above", 8.0, tau)[0] / 20.0),
+            float(np.abs(S(far))[0]),
+        )
+        out["mt"] = max(
+            10 ** (band_max_db(T, wref * 1e-4, "above", 8.0, tau)[0] / 20.0),
+            float(np.abs(T(np.array([wref * 1e-14])))[0]),
+        )
     else:
         out["ms"] = math.inf
         out["mt"] = math.inf

@@ -139,6 +139,13 @@ class FactorTF:
         out: ComplexArray = np.asarray(self(1j * w), dtype=complex)
         return out
 
+    def to_frd(self, omega: ArrayLike) -> Any:
+        """python-control FrequencyResponseData at omega (for its Bode/Nyquist/Nichols plots)."""
+        import control
+
+        w = as_float_array("omega", omega)
+        return control.frd(self.frequency_response(w), w)
+
     def factor_phase(self, omega: ArrayLike) -> Any:
         """Continuous phase (rad) of k prod(...)^e at j omega, omega >= 0."""
         w = np.asarray(omega, dtype=float)
