@@ -135,3 +135,81 @@ def test_linear_design_bad_input() -> None:
         buck_linear_designs(omega_c=1e5)
     with pytest.raises(TypeError, match="model"):
         buck_linear_designs("buck")  # type: ignore[arg-type]
+
+
+# ---------------------------------------------------------------- (c) sliding surfaces
+
+
+def test_table_18_1_and_sliding_dynamics() -> None:
+    import focontrol as foc
+    from focontrol.cases.buck_sliding import TABLE_18_1, sliding_dynamics
+
+    assert (TABLE_18_1["PIlDm"].K_d, TABLE_18_1["PIlDm"].lam, TABLE_18_1["PIlDm"].mu) == (
+        1.25e-5,
+        1.06,
+        0.9,
+    )
+    # PID: s^2 + 4000 s + 80000 (poles -20.10, -3979.9); PI: -73.16, -4271.6
+    pid = sliding_dynamics("PID")
+    np.testing.assert_allclose(
+        np.array(pid.den.coeffs) / 0.25e-3, [1.0, 4000.0, 80000.0], rtol=1e-12
+    )
+    np.testing.assert_allclose(
+        np.sort(np.roots([1.0, 4000.0, 80000.0])), [-3979.898, -20.101], rtol=1e-5
+    )
+    pi = sliding_dynamics("PI")
+    poles = np.sort(np.roots(pi.den.coeffs))
+    np.testing.assert_allclose(poles, [-4271.6, -73.16], rtol=2e-4)
+    for key in TABLE_18_1:
+        g = sliding_dynamics(key)
+        assert foc.stability(g).stable
+        assert complex(g(1e-9j)) == pytest.approx(1.0, abs=1e-6)  # v_c -> v_r
+    # the fractional surfaces tend to the integer ones as the orders tend to 1
+    from focontrol.cases.buck_sliding import SlidingSurface
+
+    near = SlidingSurface("PIlDm", 1.0, 20.0, 0.25e-3, 1.0, 1.0)
+    w = np.array([10.0, 1e3])
+    np.testing.assert_allclose(sliding_dynamics(near)(1j * w), pid(1j * w), rtol=1e-12)
+
+
+def test_existence_regions_both_readings() -> None:
+    from focontrol.cases.buck_sliding import SlidingSurface, existence_region
+
+    pid = existence_region("PID", v_r=10.0)
+    assert [b.holds for b in pid] == [True, True]
+    assert pid[0].bound[0] == pytest.approx(1.286e7, rel=1e-3)
+    assert pid[1].bound[0] == pytest.approx(3.629e4, rel=1e-3)
+    pi = existence_region("PI", v_r=10.0)
+    assert pi[0].bound[0] == pytest.approx(617.3, rel=1e-4)
+    assert pi[1].bound[0] == pytest.approx(1.7333, rel=1e-4)
+    assert not existence_region("PI", v_r=18.0)[1].holds  # K_p bound only for v_r < 17.93 V
+    # PI^lambda D^mu: void under Caputo, violated by > 2 decades under RL
+    cap = existence_region("PIlDm", reading="caputo")
+    assert all(b.holds and np.all(np.isinf(b.bound)) for b in cap)
+    rl = existence_region("PIlDm", reading="rl", t=[1e-3, 1.0])
+    assert not rl[0].holds
+    np.testing.assert_allclose(rl[0].bound, [1.9436e4, 3.878e4], rtol=1e-3)
+    assert rl[0].value / rl[0].bound.max() > 100
+    # orders 1: (18.45)-(18.46) reduce to (18.35) under both readings
+    unit = SlidingSurface("PIlDm", 1.0, 20.0, 0.25e-3, 1.0, 1.0)
+    for rd in ("rl", "caputo"):
+        got = existence_region(unit, reading=rd)
+        np.testing.assert_allclose(
+            sorted(b.bound[0] for b in got), sorted(b.bound[0] for b in pid), rtol=1e-12
+        )
+    # PI^lambda, lambda > 1: D^(1 - lambda) is an integral, identical in both readings
+    a = existence_region("PIl", reading="rl")[1].bound
+    np.testing.assert_allclose(existence_region("PIl", reading="caputo")[1].bound, a, rtol=0)
+
+
+def test_sliding_bad_input() -> None:
+    from focontrol.cases.buck_sliding import existence_region, sliding_dynamics
+
+    with pytest.raises(ValueError, match="surface"):
+        sliding_dynamics("PD")
+    with pytest.raises(ValueError, match="v_r"):
+        existence_region("PID", v_r=25.0)
+    with pytest.raises(ValueError, match="reading"):
+        existence_region("PID", reading="gl")
+    with pytest.raises(ValueError, match="t must"):
+        existence_region("PIlDm", reading="rl", t=[0.0])

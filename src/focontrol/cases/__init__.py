@@ -38,6 +38,13 @@ from .buck_designs import (
     bode_ideal_parameters,
     buck_linear_designs,
 )
+from .buck_sliding import (
+    TABLE_18_1,
+    ExistenceBound,
+    SlidingSurface,
+    existence_region,
+    sliding_dynamics,
+)
 from .canal import (
     CanalPlants,
     LabCanalStudy,
@@ -76,6 +83,7 @@ __all__: list[str] = [
     "BuckLinearDesign",
     "BuckLinearDesigns",
     "BuckParams",
+    "ExistenceBound",
     "CanalPlants",
     "FlexibleArm",
     "FlexibleArmStudy",
@@ -86,6 +94,8 @@ __all__: list[str] = [
     "RandlesStudy",
     "RelayAutotuning",
     "ServoDesign",
+    "SlidingSurface",
+    "TABLE_18_1",
     "TorsionalParams",
     "TorsionalPlant",
     "beam_mode_frequencies",
@@ -93,6 +103,7 @@ __all__: list[str] = [
     "buck_converter",
     "buck_linear_designs",
     "canal_plant",
+    "existence_region",
     "fit_inductor_resistance",
     "flexible_arm",
     "flexible_arm_study",
@@ -109,6 +120,7 @@ __all__: list[str] = [
     "randles_study",
     "servo_relay_autotuning",
     "simulate_canal_loop",
+    "sliding_dynamics",
     "torsional_three_inertia",
     "velocity_servo",
     "velocity_servo_design",
