@@ -122,6 +122,21 @@ _TUNE_CASES = {
         {"Kss": 10.0, "wc": 5.0, "pm": 50.0, "alpha": "flat", "lag": "literal",
          "alpha_max": 1.5, "x_min": 0.001},
     ),
+    "crone1": (
+        ["P", "--wc", "1", "--pm", "60", "--band", "0.01", "100", "--gain-range", "0.5", "2"],
+        {"wc": 1.0, "pm": 60.0, "band": (0.01, 100.0), "gain_range": (0.5, 2.0)},
+    ),
+    "crone2": (
+        ["P", "--wc", "1", "--alpha", "1.5", "--band", "0.01", "100", "--nb", "2", "--nf", "3",
+         "--gain-range", "0.5", "2"],
+        {"wc": 1.0, "alpha": 1.5, "band": (0.01, 100.0), "nb": 2, "nf": 3,
+         "gain_range": (0.5, 2.0)},
+    ),
+    "crone3": (
+        ["Q", "--wc", "0.01", "--mr-db", "1", "--band", "0.001", "0.1", "--nl", "1", "--nh", "2",
+         "--b", "0.1"],
+        {"wc": 0.01, "mr_db": 1.0, "band": (0.001, 0.1), "nl": 1, "nh": 2, "b": 0.1},
+    ),
     "qft": (
         ["Q", "--structure", "fopid", "--nh", "1", "--method", "shgo", "--maxiter", "3",
          "--seed", "4"],
@@ -174,6 +189,9 @@ def test_tune_options_reach_the_function(name: str, monkeypatch, capsys, tmp_pat
     elif m.plant == "qft":
         ps, specs = args
         assert len(ps) == 5 and specs.wc == 0.01
+    elif m.plant == "plant-set":
+        (ps,) = args
+        assert len(ps) == 5
     else:
         assert args == tuple(float(a) for a in argv[: len(args)])
         assert len(args) == (3 if m.plant == "fopdt" else 2)

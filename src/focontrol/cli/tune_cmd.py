@@ -56,7 +56,8 @@ class TuneMethod:
         Name in :mod:`focontrol.design`.
     plant : str
         ``"model"`` (PLANT argument), ``"fopdt"`` (K L T), ``"motion"``
-        (K TAU) or ``"qft"`` (a JSON problem file: uncertain plant and specs).
+        (K TAU), ``"qft"`` (a JSON problem file: uncertain plant and specs)
+        or ``"plant-set"`` (the same file without specs).
     help : str
         One-line description (book section).
     options : tuple
@@ -224,6 +225,51 @@ METHODS: dict[str, TuneMethod] = {
         ),
         '"1.4*exp(-0.05s)/(s*(0.7s+1))" --wc 2.3 --pm 60 --d 6 --delays 0.1 0.04',
     ),
+    "crone1": TuneMethod(
+        "crone1",
+        "model",
+        "first-generation CRONE C0 s^alpha from crossover and margin (Book §10.1.1)",
+        (
+            _wc(),
+            _pm(),
+            _pair("--band", "band", "realization band (default wc/100, 100 wc)", ("WB", "WH")),
+            _pair("--gain-range", "gain_range", "plant gain factors for the report", ("LO", "HI")),
+        ),
+        '"1/(s*(s+1))" --wc 1 --pm 60',
+    ),
+    "crone2": TuneMethod(
+        "crone2",
+        "model",
+        "second-generation CRONE: constant-phase loop over a band (Book §10.1.2)",
+        (
+            _wc(),
+            _Opt("--alpha", "alpha", "template order, 0 < alpha < 2", required=True),
+            _pair("--band", "band", "constant-phase band (default wc/100, 100 wc)", ("WB", "WH")),
+            _Opt("--nb", "nb", "integral order below wb (default 1)", type=int),
+            _Opt("--nf", "nf", "roll-off order above wh (default: plant relative order)", type=int),
+            _pair("--gain-range", "gain_range", "plant gain factors for the report", ("LO", "HI")),
+        ),
+        '"1/((s+1)*(0.1s+1))" --wc 1 --alpha 1.5',
+    ),
+    "crone3": TuneMethod(
+        "crone3",
+        "plant-set",
+        "third-generation CRONE: complex-order template against a plant set (Book §10.1.3)",
+        (
+            _wc(),
+            _Opt(
+                "--mr-db",
+                "mr_db",
+                "Nichols contour |T| (dB) the nominal loop touches",
+                required=True,
+            ),
+            _pair("--band", "band", "template band (default wc/10, 10 wc)", ("WL", "WH")),
+            _Opt("--nl", "nl", "integral order below the band (default 1)", type=int),
+            _Opt("--nh", "nh", "roll-off order above the band", type=int),
+            _Opt("--b", "b", "fixed imaginary order (default: optimized)"),
+        ),
+        "plants.json --wc 2 --mr-db 1",
+    ),
     "qft": TuneMethod(
         "tune_qft",
         "qft",
@@ -281,6 +327,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         )
         if m.plant == "model":
             p.add_argument("plant", metavar="PLANT", help="plant model (string or JSON file)")
+        elif m.plant == "plant-set":
+            p.add_argument(
+                "plant",
+                metavar="PLANTS",
+                help='JSON file {"model": "{k}/((s+1)*(s/{p}+1))", "intervals": {"k": [0.5, '
+                '2], "p": [3, 20]}, "nominal": {...}, "n_grid": 3}',
+            )
         elif m.plant == "qft":
             p.add_argument(
                 "plant",
@@ -334,8 +387,8 @@ def _fopdt(words: list[str]) -> list[Any]:
         raise CLIError(f"K L T: {exc}") from exc
 
 
-def _qft_problem(path: str) -> list[Any]:
-    """[PlantSet, QFTSpecs] from the JSON problem file of ``tune qft``."""
+def _qft_problem(path: str, specs: bool = True) -> list[Any]:
+    """[PlantSet, QFTSpecs] (or [PlantSet]) from the JSON problem file of ``tune qft``."""
     from .. import design
     from ..lti import fotf
 
@@ -348,12 +401,14 @@ def _qft_problem(path: str) -> list[Any]:
             nominal=data.get("nominal"),
             n_grid=int(data.get("n_grid", 3)),
         )
-        specs = design.QFTSpecs(**data["specs"])
+        out: list[Any] = [ps]
+        if specs:
+            out.append(design.QFTSpecs(**data["specs"]))
     except OSError as exc:
         raise CLIError(f"PROBLEM: cannot read {path!r}: {exc.strerror or exc}") from exc
     except (KeyError, TypeError, ValueError) as exc:
         raise CLIError(f"PROBLEM: {exc}") from exc
-    return [ps, specs]
+    return out
 
 
 def _text(name: str, res: Any) -> str:
@@ -384,6 +439,8 @@ def run(args: argparse.Namespace) -> int:
         plant = head[0] if len(head) == 1 else None
     elif m.plant == "qft":
         head = _qft_problem(args.plant)
+    elif m.plant == "plant-set":
+        head = _qft_problem(args.plant, specs=False)
     else:
         head = [getattr(args, a) for a, _ in _PLANT_ARGS[m.plant]]
     if m.function == "tune_optimal":
