@@ -9,7 +9,11 @@ Controllers as exact FOTFs (:func:`fopid`, :func:`fopi`, :func:`fpi`,
 Smith-predictor variants (:func:`tune_fopi_margins`,
 :func:`tune_smith_predictor`), optimal design (:func:`tune_optimal`), and the
 classical rules the book compares against (:func:`ziegler_nichols`,
-:func:`amigo`). Frequency-domain specs are evaluated on the exact response.
+:func:`amigo`); the FO lead-lag compensator (:func:`follc`, :func:`tune_follc`,
+Book Ch. 8) and relay auto-tuning (:func:`relay_test`,
+:func:`autotune_fopid`, Book Ch. 9), whose controllers are exact
+:class:`FactorTF` models (real powers of binomials). Frequency-domain specs
+are evaluated on the exact response.
 """
 
 from __future__ import annotations
