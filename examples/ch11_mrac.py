@@ -1,5 +1,5 @@
 """Book §11.2: model-reference adaptive control with fractional MIT rules
-=====================================================================
+======================================================================
 
 The first-order MRAC of Fig. 11.8 with the integer and the alpha = 1.25
 adjustment rule; the feed-forward gain adaptation of Figs. 11.10-11.11

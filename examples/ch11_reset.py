@@ -1,5 +1,5 @@
 """Book §11.3: Clegg, generalized and fractional reset integrators
-================================================================
+===============================================================
 
 The three reset integrators of Book §11.3 as simulation blocks: the output
 waveforms for a sinusoidal input (Figs. 11.14, 11.15, 11.18), the phase of
