@@ -117,3 +117,12 @@ def test_relay_bad_input() -> None:
         relay_estimate(1.0, 1.0, 1.0, 0.0, hysteresis=2.0)
     with pytest.raises(NumericalError):
         relay_test(G, periods=8, samples_per_period=50, tfinal=1.0)
+
+
+def test_unreachable_target_stops_with_the_reason() -> None:
+    # 1/(s+1)^3 oscillates at most at ~1.71 rad/s (theta = 0); the guarded secant
+    # step halves the delay instead of making it negative and gives up at max_iter
+    G = fotf("1/(s+1)^3")
+    r = relay_test(G, delay=(0.1, 0.05), wc=3.0, max_iter=5, periods=12, samples_per_period=100)
+    assert not r.success and "after 5 experiments" in r.message
+    assert [h[0] for h in r.history][2:] == pytest.approx([0.025, 0.0125, 0.00625])
