@@ -168,3 +168,18 @@ def test_bad_input() -> None:
         describing_function("bogus", 1.0)
     with pytest.raises(ValueError, match="uniform"):
         reset_response([0.0, 0.1, 0.3], [1.0, 0.0, -1.0])
+
+
+def test_clegg_block_in_a_feedback_loop() -> None:
+    # the block composes with focontrol.sim: Clegg controller on the plant 1/s (Book §11.3.5)
+    from focontrol.sim import sampled_plant
+
+    dt = 0.01
+    ctrl = clegg_integrator(dt, inputs="e", outputs="u", name="clegg")
+    plant = sampled_plant(lambda t, x, u: u, dt, states=1, inputs="u", outputs="y", name="p")
+    err = control.summing_junction(["r", "-y"], "e", dt=dt)
+    loop = control.interconnect([ctrl, plant, err], inplist=["r"], outlist=["y", "u"])
+    t = np.arange(0.0, 10.0, dt)
+    out = np.asarray(control.input_output_response(loop, t, np.ones_like(t)).outputs)
+    assert np.all(np.isfinite(out))
+    assert abs(out[0, -1] - 1.0) < 0.05  # the integrator plant reaches the set point
