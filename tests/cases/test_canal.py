@@ -55,6 +55,20 @@ def test_lab_canal_designs_and_margins() -> None:
     assert r.noise_db_pid == pytest.approx(-41.96, abs=0.02)
     assert r.delay_limit == pytest.approx(math.pi / 3 / 0.2 + 2.6, rel=1e-14)
     assert r.settling_pi == ()
+    # GL FPI, T = 0.1 s, N = 500, against the continuous one (Book L7665-L7667)
+    err = {w: (db, deg) for w, db, deg in r.gl_errors}
+    assert err[0.2] == pytest.approx((-0.14, -4.93), abs=0.01)
+    assert err[10.0][1] == pytest.approx(-17.6, abs=0.1)  # the phase error grows
+    assert r.gl_dc_gain == pytest.approx(4.78, abs=0.01)
+    # independent: the truncated D^-0.37 gain is T^0.37 sum of its weights
+    assert r.gl_dc_gain == pytest.approx(
+        0.1**0.37 * float(np.sum(foc.special.gl_weights(-0.37, 501))), rel=1e-12
+    )
+    worst = dict(r.worst_distance)
+    assert worst["PI"] == pytest.approx(0.050, abs=0.002)
+    assert worst["FPI"] == pytest.approx(0.209, abs=0.002)
+    assert worst["PID"] == pytest.approx(0.229, abs=0.002)
+    assert worst["FPI-PI"] == pytest.approx(0.181, abs=0.002)
 
 
 def test_simulate_canal_loop_matches_continuous_pi_at_small_dt() -> None:

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.signal as ssig
@@ -360,6 +361,16 @@ class LabCanalStudy:
         action lost) and full memory (still creeping).
     horizon : float
         Simulated time, s.
+    gl_errors : tuple of (float, float, float)
+        (omega, dB, degrees): error of the discrete FPI (16.16), T = 0.1 s,
+        N = 500, against 2(1 + 1.6 s)/s^0.37 (book: < 1 dB and < 5 deg
+        within a decade of omega_cg; true only near omega_cg).
+    gl_dc_gain : float
+        DC gain of the truncated D^-0.37 (finite: no integral action).
+    worst_distance : tuple of (str, float)
+        min |1 + L(j omega)| over a 10 x 6 x 6 grid of the range (16.7) for
+        the designed PI and the printed FPI, PID and FPI-PI (Nichols
+        robustness, Figs. 16.12-16.13).
     """
 
     lam: float
@@ -386,6 +397,31 @@ class LabCanalStudy:
     final_fpi_n500: tuple[float, ...]
     final_fpi_full: tuple[float, ...]
     horizon: float
+    gl_errors: tuple[tuple[float, float, float], ...]
+    gl_dc_gain: float
+    worst_distance: tuple[tuple[str, float], ...]
+
+
+def _gl_response(terms: tuple[tuple[float, float], ...], w: FloatArray, T: float, N: int) -> Any:
+    """Frequency response of sum gain * GL difference with N past samples."""
+    from ..special import gl_weights
+
+    z = np.exp(-1j * np.outer(w, np.arange(N + 1)) * T)
+    return sum(g * T ** (-a) * (z @ gl_weights(a, N + 1)) for g, a in terms)
+
+
+def _worst_distance(controller: Any) -> float:
+    """min |1 + C G| over the 10 x 6 x 6 grid of the canal range (16.7)."""
+    w = np.logspace(-2, 1, 4000)
+    s = 1j * w
+    c = controller(s)
+    best = math.inf
+    for K in np.linspace(0.2, 1.1, 10):
+        for T1 in np.linspace(7.9, 12.4, 6):
+            for T2 in np.linspace(0.3, 1.6, 6):
+                L = c * K * np.exp(-2.6 * s) / ((1 + T1 * s) * (1 + T2 * s))
+                best = min(best, float(np.min(np.abs(1 + L))))
+    return best
 
 
 #: the printed controllers of the laboratory canal as GL terms (16.16)
@@ -447,6 +483,12 @@ def lab_canal_study(*, simulate: bool = True, horizon: float = 500.0) -> LabCana
     ndb_f = 20.0 * math.log10(abs(complex(lf(1j * wn))))
     ndb_p = 20.0 * math.log10(abs(complex(lp(1j * wn))))
     plants = (lc.extremes[0][1], g, lc.extremes[1][1])
+    wq = np.array([0.02, 0.2, 0.54, 2.0, 10.0])
+    ratio = _gl_response(PRINTED_FPI, wq, 0.1, 500) / ((3.2j * wq + 2.0) / (1j * wq) ** 0.37)
+    gl_err = tuple(
+        (float(x), float(20 * np.log10(abs(r))), float(np.degrees(np.angle(r))))
+        for x, r in zip(wq, ratio, strict=True)
+    )
     s_pi: tuple[float, ...] = ()
     s_fp: tuple[float, ...] = ()
     s_fn: tuple[float, ...] = ()
@@ -499,6 +541,14 @@ def lab_canal_study(*, simulate: bool = True, horizon: float = 500.0) -> LabCana
         final_fpi_n500=f_n,
         final_fpi_full=f_f,
         horizon=hz,
+        gl_errors=gl_err,
+        gl_dc_gain=float(np.real(_gl_response(((1.0, -0.37),), np.array([0.0]), 0.1, 500)[0])),
+        worst_distance=(
+            ("PI", _worst_distance(lambda s: p.params["Kp"] + p.params["Ki"] / s)),
+            ("FPI", _worst_distance(lambda s: (3.2 * s + 2.0) / s**0.37)),
+            ("PID", _worst_distance(lambda s: 3.67 + 0.37 / s + 4.18 * s)),
+            ("FPI-PI", _worst_distance(lambda s: (3.2 * s + 2.0) / s**0.37 * (s + 0.02) / s)),
+        ),
     )
 
 
