@@ -213,3 +213,96 @@ def test_sliding_bad_input() -> None:
         existence_region("PID", reading="gl")
     with pytest.raises(ValueError, match="t must"):
         existence_region("PIlDm", reading="rl", t=[0.0])
+
+
+# ---------------------------------------------------------------- (d) PWM-level simulation
+
+
+def _designs():
+    from focontrol.cases.buck_designs import buck_linear_designs
+
+    return buck_linear_designs()
+
+
+def test_linear_loops_at_pwm_level() -> None:
+    from focontrol.cases.buck_sim import simulate_buck
+
+    r = _designs()
+    res = {d.name: simulate_buck(d, t_end=0.03) for d in (r.D_o, r.D_1, r.D_2, r.D_z)}
+    for s in res.values():
+        assert s.success and np.all(np.isfinite(s.v_c))
+        assert np.all((s.duty >= 0) & (s.duty <= 1))
+    assert res["D_1"].v_c[-1] == pytest.approx(10.0, abs=0.03)
+    assert res["D_z"].v_c[-1] == pytest.approx(10.0, abs=0.05)
+    assert res["D_o"].v_c.max() > 14.0  # 26 deg of phase margin: large overshoot
+    assert res["D_1"].v_c.max() < res["D_o"].v_c.max()
+
+
+@pytest.mark.parametrize("key", ["PID", "PI", "PIlDm", "PIl"])
+def test_sliding_loops_reach_and_track(key: str) -> None:
+    from focontrol.cases.buck_sim import simulate_buck
+    from focontrol.cases.buck_sliding import TABLE_18_1
+
+    s = simulate_buck(TABLE_18_1[key], t_end=0.2)
+    assert s.success
+    assert s.v_c[-1] == pytest.approx(10.0, abs=0.01)
+    assert np.ptp(s.duty[-20:]) < 1e-3  # no chattering at the sampling rate
+
+
+def test_book_equivalent_control_chatters_at_2khz() -> None:
+    from focontrol.cases.buck_sim import simulate_buck
+    from focontrol.cases.buck_sliding import TABLE_18_1
+
+    s = simulate_buck(TABLE_18_1["PI"], t_end=0.1, law="equivalent")
+    assert s.success
+    np.testing.assert_array_equal(s.duty[-6:], [1.0, 0.0, 1.0, 0.0, 1.0, 0.0])
+
+
+def test_substep_simulation_converges_first_order() -> None:
+    from focontrol.cases.buck_sim import simulate_buck
+    from tests._eoc import observed_order
+
+    d2 = _designs().D_2
+    # switching instants rounded to the substep grid: first order in 1/M
+    ref = simulate_buck(d2, t_end=0.005)
+    hs, errs = [], []
+    for m in (64, 256, 1024):
+        s = simulate_buck(d2, t_end=0.005, substeps=m)
+        assert s.t_fine.size == 10 * m + 1
+        np.testing.assert_allclose(s.v_c_fine[::m], s.v_c, rtol=1e-13)
+        hs.append(1.0 / m)
+        errs.append(np.max(np.abs(s.v_c - ref.v_c)))
+    assert errs[-1] < 0.05
+    assert observed_order(hs, errs) == pytest.approx(1.0, abs=0.35)
+
+
+def test_divergence_is_reported() -> None:
+    import dataclasses
+
+    from focontrol.approx import DiscreteFilter
+    from focontrol.cases.buck_sim import simulate_buck
+
+    d = _designs().D_o
+    hot = dataclasses.replace(
+        d, controller=DiscreteFilter(5.0 * d.controller.b, d.controller.a, dt=d.controller.dt)
+    )
+    s = simulate_buck(hot, t_end=0.2, saturate=False)
+    assert not s.success and "diverged" in s.message
+    assert np.all(np.isfinite(s.v_c)) and np.all(np.isfinite(s.duty))
+    assert s.t.size == s.v_c.size == s.duty.size + 1
+
+
+def test_simulation_bad_input() -> None:
+    from focontrol.cases.buck_sim import simulate_buck
+    from focontrol.cases.buck_sliding import TABLE_18_1
+
+    with pytest.raises(TypeError, match="controller"):
+        simulate_buck("PID")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="v_r"):
+        simulate_buck(TABLE_18_1["PI"], v_r=30.0)
+    with pytest.raises(ValueError, match="t_end"):
+        simulate_buck(TABLE_18_1["PI"], t_end=1e-5)
+    with pytest.raises(ValueError, match="law"):
+        simulate_buck(TABLE_18_1["PI"], law="bang")
+    with pytest.raises(ValueError, match="substeps"):
+        simulate_buck(TABLE_18_1["PI"], substeps=0)

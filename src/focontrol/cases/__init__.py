@@ -38,6 +38,7 @@ from .buck_designs import (
     bode_ideal_parameters,
     buck_linear_designs,
 )
+from .buck_sim import BuckSimulation, simulate_buck
 from .buck_sliding import (
     TABLE_18_1,
     ExistenceBound,
@@ -83,6 +84,7 @@ __all__: list[str] = [
     "BuckLinearDesign",
     "BuckLinearDesigns",
     "BuckParams",
+    "BuckSimulation",
     "ExistenceBound",
     "CanalPlants",
     "FlexibleArm",
@@ -119,6 +121,7 @@ __all__: list[str] = [
     "randles_circuit",
     "randles_study",
     "servo_relay_autotuning",
+    "simulate_buck",
     "simulate_canal_loop",
     "sliding_dynamics",
     "torsional_three_inertia",
