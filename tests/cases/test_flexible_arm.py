@@ -85,6 +85,11 @@ def test_pd_and_final_controller_margins(study: FlexibleArmStudy) -> None:
     assert fr[1.9][1] == pytest.approx(77.6, abs=0.2)
     assert fr[3.2] == pytest.approx((5.77, 64.8), abs=0.05)
     assert r.final_ideal == pytest.approx((9.9, 25.7), abs=0.05)
+    st = {m: (o, t90) for m, o, t90 in r.final_steps}
+    assert st[0.6][0] < 0.1 and st[1.9][0] < 0.1
+    assert st[3.2][0] == pytest.approx(3.2, abs=0.1)
+    assert (st[0.6][1], st[1.9][1], st[3.2][1]) == pytest.approx((0.43, 0.30, 0.30), abs=0.015)
+    assert r.fo_only_at_10 == pytest.approx(0.41, abs=0.005)
 
 
 def test_interlacing_and_spillover(study: FlexibleArmStudy) -> None:

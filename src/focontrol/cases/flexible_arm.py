@@ -278,6 +278,13 @@ class FlexibleArmStudy:
         (omega_cg, phase margin) of the PD (15.28) on omega0^2/s^2 and on P(s).
     final_real : tuple of (float, float, float)
         (m, omega_cg, pm) of R_e = 0.25 + 0.02 s^0.85 (15.37) on P(s).
+    final_steps : tuple of (float, float, float)
+        (m, overshoot %, time to 90 % in s) of the unit step of (15.37) on
+        P(s) (exact FO step response, about 1e-3 accurate).
+    fo_only_at_10 : float
+        Output at t = 10 s of the FO-only R_e = 0.02 s^0.85 on P(s): the
+        loop is about 0.45 s^-0.15 at low frequency, so it creeps (the book's
+        "settling time gets longer").
     final_ideal : tuple of float
         (omega_cg, pm) of (15.37) on omega0^2/s^2.
     interlacing : tuple of (float, bool)
@@ -319,6 +326,8 @@ class FlexibleArmStudy:
     pd_ideal: tuple[float, float]
     pd_real: tuple[float, float]
     final_real: tuple[tuple[float, float, float], ...]
+    final_steps: tuple[tuple[float, float, float], ...]
+    fo_only_at_10: float
     final_ideal: tuple[float, float]
     interlacing: tuple[tuple[float, bool], ...]
     spillover: tuple[tuple[float, bool], ...]
@@ -346,6 +355,15 @@ def _physical_peak(k: float, a2: float) -> float:
         options={"xatol": 1e-12 * sc},
     )
     return -float(r.fun)
+
+
+def _step_over_t90(re: FOTF, P: FOTF) -> tuple[float, float]:
+    """(overshoot %, first time at 90 %) of the unit step of R_e P/(1 + R_e P)."""
+    from ..analysis import step_response
+
+    t = np.linspace(0.0, 3.0, 3001)
+    y = np.asarray(step_response(re * P / (1 + re * P), t).outputs, dtype=float)
+    return max(0.0, float(np.max(y)) - 1.0) * 100.0, float(t[int(np.argmax(y >= 0.9))])
 
 
 def _margin(L: FOTF) -> tuple[float, float]:
@@ -383,7 +401,7 @@ def _rd_response(b: FloatArray, a: FloatArray, w: FloatArray, T: float) -> Float
 
 
 def flexible_arm_study() -> FlexibleArmStudy:
-    """Run the flexible-arm study of Book Ch. 15 (about 2 s).
+    """Run the flexible-arm study of Book Ch. 15 (about 3 s).
 
     Parameters
     ----------
@@ -410,6 +428,7 @@ def flexible_arm_study() -> FlexibleArmStudy:
     Book §15.5-§15.6, eqs. (15.18)-(15.38), Table 15.1; docs/errata.md
     E14.13, E14.14, E14.16, E14.19, E14.20.
     """
+    from ..analysis import step_response
     from ..approx import fit_frequency
     from ..design import fopid
 
@@ -437,6 +456,9 @@ def flexible_arm_study() -> FlexibleArmStudy:
     pd = fopid(0.305, 0.0, 0.013)
     re = FOTF([0.25, 0.02], [0.0, 0.85], 1.0)
     final_real = tuple((a.m, *_margin(re * a.outer_plant)) for a in arms[:3])
+    final_steps = tuple((a.m, *_step_over_t90(re, a.outer_plant)) for a in arms[:3])
+    ro = FOTF(0.02, [0.85], 1.0)
+    yo = step_response(ro * arm.outer_plant / (1 + ro * arm.outer_plant), np.linspace(0, 10, 2001))
     inter = []
     for mn in (100.0, 10.0, 1.0, 0.5, 0.1):
         p, z = beam_mode_frequencies(mn, 6)
@@ -478,6 +500,8 @@ def flexible_arm_study() -> FlexibleArmStudy:
         pd_ideal=_margin(pd * arm.ideal_plant),
         pd_real=_margin(pd * arm.outer_plant),
         final_real=final_real,
+        final_steps=final_steps,
+        fo_only_at_10=float(np.asarray(yo.outputs)[-1]),
         final_ideal=_margin(re * arm.ideal_plant),
         interlacing=tuple(inter),
         spillover=spill,
