@@ -219,7 +219,11 @@ class _Device:
     """One step of a reset device: (t_k, state_k, u_k) -> (state_{k+1}, y_k)."""
 
     def __init__(
-        self, kind: str, dt: float, theta: float, filt: tuple[FloatArray, ...] | None
+        self,
+        kind: str,
+        dt: float,
+        theta: float,
+        filt: tuple[FloatArray, FloatArray, FloatArray, float] | None,
     ) -> None:
         self.kind = kind
         self.dt = dt
@@ -300,21 +304,10 @@ class _Device:
 
 def _fractional_filter(
     alpha: float, dt: float, wb: float, wh: float, N: int
-) -> tuple[FloatArray, ...]:
-    import scipy.signal as ssig
+) -> tuple[FloatArray, FloatArray, FloatArray, float]:
+    from ._ops import oustaloup_tustin_ss
 
-    from ..approx.oustaloup import oustaloup
-
-    g = oustaloup(-alpha, wb, wh, N)
-    num = np.asarray(g.num[0][0], dtype=float)
-    den = np.asarray(g.den[0][0], dtype=float)
-    A, B, C, D, _ = ssig.cont2discrete(ssig.tf2ss(num, den), dt, method="bilinear")
-    return (
-        np.asarray(A, float),
-        np.asarray(B, float)[:, 0],
-        np.asarray(C, float)[0],
-        np.asarray(D, float)[0, 0],
-    )
+    return oustaloup_tustin_ss(-alpha, dt, wb, wh, N)
 
 
 def _device(kind: str, dt: Any, theta: Any, alpha: Any, band: tuple[Any, Any], N: Any) -> _Device:

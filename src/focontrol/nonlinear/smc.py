@@ -269,16 +269,9 @@ class _Oustaloup:
     """Tustin-discretized Oustaloup filter of s^order."""
 
     def __init__(self, order: float, h: float, wb: float, wh: float, n: int) -> None:
-        import scipy.signal as ssig
+        from ._ops import oustaloup_tustin_ss
 
-        from ..approx.oustaloup import oustaloup
-
-        g = oustaloup(order, wb, wh, n)
-        num = np.asarray(g.num[0][0], dtype=float)
-        den = np.asarray(g.den[0][0], dtype=float)
-        A, B, C, D, _ = ssig.cont2discrete(ssig.tf2ss(num, den), h, method="bilinear")
-        self.A, self.B = np.asarray(A), np.asarray(B)[:, 0]
-        self.C, self.D = np.asarray(C)[0], float(np.asarray(D)[0, 0])
+        self.A, self.B, self.C, self.D = oustaloup_tustin_ss(order, h, wb, wh, n)
         self.x = np.zeros(self.A.shape[0])
 
     def __call__(self, u: float) -> float:
