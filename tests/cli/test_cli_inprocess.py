@@ -139,8 +139,9 @@ _TUNE_CASES = {
     ),
     "qft": (
         ["Q", "--structure", "fopid", "--nh", "1", "--method", "shgo", "--maxiter", "3",
-         "--seed", "4"],
-        {"structure": "fopid", "nh": 1, "method": "shgo", "maxiter": 3, "seed": 4},
+         "--seed", "4", "--x0", "1", "2"],
+        {"structure": "fopid", "nh": 1, "method": "shgo", "maxiter": 3, "seed": 4,
+         "x0": [1.0, 2.0]},
     ),
     "ziegler-nichols": (
         ["1", "2", "3", "--structure", "pid", "--method", "step"],

@@ -280,6 +280,7 @@ METHODS: dict[str, TuneMethod] = {
             _Opt("--method", "method", "differential_evolution, dual_annealing or shgo", type=str),
             _Opt("--maxiter", "maxiter", "optimizer iterations (default 200)", type=positive_int),
             _Opt("--seed", "seed", "random seed (default 0)", type=positive_int),
+            _Opt("--x0", "x0", "starting parameters, in the order of the structure", nargs="+"),
         ),
         "problem.json --maxiter 20",
     ),

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import cmath
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -332,6 +333,7 @@ def tune_qft(
     method: str = "differential_evolution",
     maxiter: int = 200,
     seed: int = 0,
+    x0: Sequence[float] | None = None,
 ) -> TuningResult:
     """QFT design: least high-frequency gain subject to the bounds.
 
@@ -354,6 +356,10 @@ def tune_qft(
         evolution), 1..10000.
     seed : int, default 0
         Random seed (reproducible runs).
+    x0 : sequence of float, optional
+        A starting point: the parameters in the order of ``params`` (without
+        ``nh``), in natural units, e.g. a published design to refine; clipped
+        into the search box. Differential evolution and dual annealing only.
 
     Returns
     -------
@@ -412,12 +418,23 @@ def tune_qft(
         )  # fmt: skip
     prob = _Problem(ps, specs, st, n_h)
     bounds = [(lo, hi) for _nm, lo, hi, _lg in _STRUCT[st]]
+    start = None
+    if x0 is not None:
+        v = np.asarray(x0, dtype=float).ravel()
+        if v.size != len(names) or not np.all(np.isfinite(v)):
+            raise ValueError(f"x0 must give {len(names)} finite values {names}, got {x0!r}")
+        lg = np.array([s[3] for s in _STRUCT[st]])
+        if np.any(v[lg] <= 0):
+            raise ValueError(f"x0: the gains and time constants must be > 0, got {x0!r}")
+        z = np.where(lg, np.log10(np.where(lg, v, 1.0)), v)
+        start = np.clip(z, [b[0] for b in bounds], [b[1] for b in bounds])
     if meth == "differential_evolution":
         con = sopt.NonlinearConstraint(prob.constraint, -np.inf, 0.0)
         r = sopt.differential_evolution(prob.cost, bounds, maxiter=it, seed=sd, popsize=12,
-                                        tol=1e-8, polish=False, constraints=con)  # fmt: skip
+                                        tol=1e-8, polish=False, constraints=con,
+                                        x0=start)  # fmt: skip
     elif meth == "dual_annealing":
-        r = sopt.dual_annealing(prob.penalized, bounds, maxiter=it, seed=sd)
+        r = sopt.dual_annealing(prob.penalized, bounds, maxiter=it, seed=sd, x0=start)
     else:
         r = sopt.shgo(prob.penalized, bounds, iters=max(1, min(it, 5)))
     p = prob.params(np.asarray(r.x, dtype=float))

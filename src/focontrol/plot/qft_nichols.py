@@ -53,7 +53,8 @@ def nichols_bounds_plot(
     Notes
     -----
     Bound k is drawn as the edge of the union of its forbidden regions
-    (``bounds.lower``/``bounds.upper``, one colour per design frequency).
+    (``bounds.upper`` solid, ``bounds.lower`` dashed, one colour per design
+    frequency; edges on the limits of the gain grid are not drawn).
     Phases are in degrees on [-360, 0]. O(grid) drawing cost.
 
     References
@@ -78,8 +79,11 @@ def nichols_bounds_plot(
     for k in range(n):
         c = cmap(k / max(n - 1, 1))
         lab = f"ω = {bounds.omega[k]:.3g}"
-        ax.plot(bounds.phase, bounds.upper[k], color=c, lw=1.4, label=lab)
-        ax.plot(bounds.phase, bounds.lower[k], color=c, lw=1.4, ls="--")
+        # an edge on the grid limit is not a bound (the region continues beyond)
+        up = np.where(bounds.upper[k] >= bounds.gain[-1], np.nan, bounds.upper[k])
+        lo = np.where(bounds.lower[k] <= bounds.gain[0], np.nan, bounds.lower[k])
+        ax.plot(bounds.phase, up, color=c, lw=1.4, label=lab)
+        ax.plot(bounds.phase, lo, color=c, lw=1.4, ls="--")
         if templates:
             t = bounds.template[k] / bounds.template[k, 0]
             ref = L0[k] if L0 is not None else -1.0 + 0j
