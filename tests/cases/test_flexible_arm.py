@@ -43,6 +43,16 @@ def test_flexible_arm_model() -> None:
     # (15.13)-(15.14) vs Table 15.1 (E14.11)
     assert a.pd_gains == pytest.approx((1.473, 0.0633), abs=1e-3)
     assert a.pd_gains_table == (1.0, 0.025)
+    # independent: the compensated motor J s^2 + nu s = K V closed by the PD of
+    # (15.13)-(15.14) is exactly M(s) = 1/(1 + gamma s)^2; the table's PD is not
+    kp, kv = a.pd_gains
+    for w in (1.0, 45.0, 300.0):
+        s = 1j * w
+        m_pd = a.K * kp / (a.J * s * s + (a.nu + a.K * kv) * s + a.K * kp)
+        assert m_pd == pytest.approx(complex(a.inner_loop(s)), rel=1e-12)
+    den = np.asarray(a.inner_loop_table.den.coeffs, dtype=float)
+    zeta = den[1] / (2 * np.sqrt(den[0] * den[2]))
+    assert zeta == pytest.approx(0.50, abs=0.01)
 
 
 def test_ideal_loop_design(study: FlexibleArmStudy) -> None:

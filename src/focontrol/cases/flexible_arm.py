@@ -89,6 +89,10 @@ class FlexibleArm:
         theta_m/V (15.7) and theta_t/V (15.8).
     inner_loop : FOTF
         M(s) (15.11).
+    inner_loop_table : FOTF
+        The compensated motor (15.12) closed by the PD of Table 15.1,
+        K K_p/(J s^2 + (nu + K K_v) s + K K_p): damping ratio 0.50, not
+        critically damped (docs/errata.md E14.11).
     outer_plant : FOTF
         P(s) = G_b M/(1 - G_b M), the plant of the outer loop with the
         simplifying feedback and the real inner loop.
@@ -116,6 +120,7 @@ class FlexibleArm:
     motor_tf: FOTF
     tip_tf: FOTF
     inner_loop: FOTF
+    inner_loop_table: FOTF
     outer_plant: FOTF
     ideal_plant: FOTF
     pd_gains: tuple[float, float]
@@ -178,6 +183,7 @@ def flexible_arm(m: float = 1.9, *, gamma: float = 0.022) -> FlexibleArm:
         motor_tf=_ratio([K * n, 0.0, K * n * w2], den),
         tip_tf=_ratio([K * n * w2], den),
         inner_loop=_ratio([1.0], [g * g, 2.0 * g, 1.0]),
+        inner_loop_table=_ratio([K * 1.0], [J, nu + K * 0.025, K * 1.0]),
         outer_plant=_ratio([w2], [g * g, 2.0 * g, 1.0 + g * g * w2, 2.0 * g * w2, 0.0]),
         ideal_plant=_ratio([w2], [1.0, 0.0, 0.0]),
         pd_gains=(J / (K * g * g), (2.0 * J / g - nu) / K),
