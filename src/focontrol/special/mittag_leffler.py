@@ -35,8 +35,11 @@ _OPC = OpcSettings(max_nodes=1500)
 #: gamma > 1 is lowered by the recurrence in gamma (measured: farther off the
 #: ray the contour value is the better one)
 _CUT_BAND = 0.03
-#: relative error bound below which the recurrence in gamma is preferred
-_REC_ACCEPT = 5e-13
+#: within _ON_RAY of the cut the recurrence is accepted up to a larger error bound
+_ON_RAY = 1e-3
+#: relative error bounds below which the recurrence in gamma is preferred
+_REC_ACCEPT_ON = 5e-13
+_REC_ACCEPT_NEAR = 1e-13
 #: the contour aims at 1e-15; a warning is due only when the node budget forces a
 #: tolerance looser than the documented accuracy (1e-13 relative)
 _NOMINAL_TOL = 1e-15
@@ -125,12 +128,15 @@ def _prabhakar(
         # the integrand has a pole (branch point) of order gamma that the contour
         # design does not see: lower gamma to at most 1 by the recurrence, unless
         # a lowered function itself needs more nodes than the budget
-        near = rest & _near_cut(zz, alpha)
+        dist = _cut_distance(zz, alpha)
+        near = rest & (dist <= _CUT_BAND)
         if near.any():
             nidx = np.nonzero(near)[0]
             val_r, err_r = _gamma_recurrence(zz[nidx], alpha, beta, gamma, real)
-            # kept only where the recurrence does not cancel (bound well inside 1e-13)
-            good = err_r <= _REC_ACCEPT * np.abs(val_r) + 1e-16
+            # kept where the recurrence does not cancel: its error bound (pessimistic,
+            # by ~30x) within 5e-13 on the ray, 1e-13 just off it (measured choice)
+            accept = np.where(dist[nidx] <= _ON_RAY, _REC_ACCEPT_ON, _REC_ACCEPT_NEAR)
+            good = err_r <= accept * np.abs(val_r) + 1e-16
             out[todo[nidx[good]]] = val_r[good]
             err[todo[nidx[good]]] = err_r[good]
             rest[nidx[good]] = False
@@ -161,15 +167,15 @@ def _warn_loose(tol: FloatArray) -> None:
         )
 
 
-def _near_cut(z: ComplexArray, alpha: float) -> np.ndarray:
-    """Points whose nearest root s_j of s^alpha = z is within _CUT_BAND of arg s = +-pi."""
+def _cut_distance(z: ComplexArray, alpha: float) -> FloatArray:
+    """Distance, in arg s, of the nearest root s_j of s^alpha = z from arg s = +-pi."""
     th = np.angle(z)
     two_pi = 2.0 * math.pi
     d = np.minimum(
         np.abs(np.remainder(th - alpha * math.pi + math.pi, two_pi) - math.pi),
         np.abs(np.remainder(th + alpha * math.pi + math.pi, two_pi) - math.pi),
     )
-    return np.asarray(d <= alpha * _CUT_BAND)
+    return np.asarray(d / alpha, dtype=np.float64)
 
 
 def _gamma_recurrence(
@@ -294,7 +300,7 @@ def mittag_leffler(
     is the function's own conditioning, about ``|s_j| eps`` relative (the
     phase of e^(s_j)).
 
-    For gamma > 1 on the rays arg z = +-alpha pi (within 0.03 alpha), where
+    For gamma > 1 on the rays arg z = +-alpha pi (within 0.03 in arg s), where
     a root s_j sits on (or next to) the branch cut and the integrand has a
     pole of order gamma there, gamma is lowered to at most 1 by Prabhakar's recurrence
     ``alpha g E^{g+1}_{alpha,b} = E^g_{alpha,b-1} + (1 - b + alpha g)
