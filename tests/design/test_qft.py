@@ -102,3 +102,34 @@ def test_bad_input(ps) -> None:
         tune_qft(ps, {"wc": 1.0})
     with pytest.raises(ValueError, match="outside"):
         uncertain_plant(lambda k: fotf(f"{k}/(s+1)"), {"k": (1, 2)}, nominal={"k": 3})
+
+
+RELAXED = QFTSpecs(
+    omega=[0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.3, 1.0, 10.0],
+    wc=0.01, pm=30.0, noise=(10.0, -20.0), disturbance=(0.001, -10.0),
+)  # fmt: skip
+X0 = [1.8393, 1 / 0.011, 0.96, 8.8e-5, 0.92, 1.76, 0.29]
+
+
+@pytest.mark.slow
+def test_seeded_design_meets_relaxed_specs_on_every_plant(ps) -> None:
+    r = tune_qft(ps, RELAXED, maxiter=15, seed=0, x0=X0)
+    assert r.success, r.message
+    # independent check of every plant on a dense grid of the exact response
+    w = np.logspace(-6, 2, 20000)
+    for g in ps.plants:
+        L = r.controller(1j * w) * g(1j * w)
+        S = 1 / (1 + L)
+        assert 20 * np.log10(np.max(np.abs(S[w <= 0.001]))) <= -10 + 0.1
+        assert 20 * np.log10(np.max(np.abs((L * S)[w >= 10]))) <= -20
+        i = np.flatnonzero(np.diff(np.sign(np.abs(L) - 1)))
+        pm = (np.degrees(np.angle(L[i])) + 360) % 360 - 180
+        assert np.min(pm) >= 30 - 0.2
+    assert r.achieved["wcp"] == pytest.approx(0.01, rel=1e-3)
+
+
+def test_x0_checked(ps) -> None:
+    with pytest.raises(ValueError, match="x0 must give 7"):
+        tune_qft(ps, RELAXED, maxiter=1, x0=[1.0, 2.0])
+    with pytest.raises(ValueError, match="must be > 0"):
+        tune_qft(ps, RELAXED, maxiter=1, x0=[-1.0, 1, 1, 1, 0.5, 1, 1])
