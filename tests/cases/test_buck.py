@@ -267,13 +267,17 @@ def test_substep_simulation_converges_first_order() -> None:
     ref = simulate_buck(d2, t_end=0.005)
     hs, errs = [], []
     for m in (64, 256, 1024):
-        s = simulate_buck(d2, t_end=0.005, substeps=m)
+        s = simulate_buck(d2, t_end=0.005, substeps=m, edge_rounding=True)
         assert s.t_fine.size == 10 * m + 1
         np.testing.assert_allclose(s.v_c_fine[::m], s.v_c, rtol=1e-13)
         hs.append(1.0 / m)
         errs.append(np.max(np.abs(s.v_c - ref.v_c)))
     assert errs[-1] < 0.05
     assert observed_order(hs, errs) == pytest.approx(1.0, abs=0.35)
+    # the exact waveform (edges split) reproduces the exact samples
+    ex = simulate_buck(d2, t_end=0.005, substeps=7)
+    np.testing.assert_allclose(ex.v_c, ref.v_c, rtol=1e-11, atol=1e-11)
+    np.testing.assert_allclose(ex.i_L_fine[::7], ref.i_L, rtol=1e-11, atol=1e-11)
 
 
 def test_divergence_is_reported() -> None:

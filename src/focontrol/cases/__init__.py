@@ -80,13 +80,14 @@ from .torsional import TorsionalParams, TorsionalPlant, torsional_three_inertia
 
 __all__: list[str] = [
     "PRINTED_RD",
+    "TABLE_18_1",
     "BuckConverter",
     "BuckLinearDesign",
     "BuckLinearDesigns",
     "BuckParams",
     "BuckSimulation",
-    "ExistenceBound",
     "CanalPlants",
+    "ExistenceBound",
     "FlexibleArm",
     "FlexibleArmStudy",
     "LabCanalStudy",
@@ -97,7 +98,6 @@ __all__: list[str] = [
     "RelayAutotuning",
     "ServoDesign",
     "SlidingSurface",
-    "TABLE_18_1",
     "TorsionalParams",
     "TorsionalPlant",
     "beam_mode_frequencies",

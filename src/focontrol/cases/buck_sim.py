@@ -6,8 +6,9 @@ and the symmetric PWM (18.6) applies V_g on [kT + T(1 - d)/2, kT +
 T(1 + d)/2). By default each period is integrated exactly
 (:meth:`BuckConverter.sampled_step`, eq. (18.8)), so the sampled states
 carry no discretization error; with ``substeps = M`` the period is also
-integrated on an M-point grid with the switching instants rounded to it
-(a fixed-step switched simulation, first order in 1/M), which gives the
+integrated on an M-point grid, exactly as well (or, with
+``edge_rounding``, with the switching instants rounded to that grid: a
+fixed-step switched simulation, first order in 1/M), which gives the
 ripple waveform and the convergence check.
 
 The direct sampled recursion is used instead of python-control's
@@ -222,6 +223,7 @@ def simulate_buck(
     saturate: bool = True,
     N: int = 5,
     law: str = "discrete",
+    edge_rounding: bool = False,
 ) -> BuckSimulation:
     """Simulate a buck-converter loop at the PWM level (Book §18.5).
 
@@ -240,9 +242,9 @@ def simulate_buck(
     x0 : tuple of float, default (0, 0)
         Initial (i_L, v_c).
     substeps : int, optional
-        If given (>= 1), also integrate each period on ``substeps`` equal
-        steps with the switching instants rounded to that grid, returning
-        the waveform; the sampled states are then the fixed-step ones.
+        If given (>= 1), also return the waveform on ``substeps`` equal
+        steps per period (exact: substeps holding a switching instant are
+        split there, so the samples equal the exact update to ~1e-13).
     tau_r : float, default 1e-3
         Reaching time constant (s) of the sliding-mode law, > 0.
     saturate : bool, default True
@@ -251,6 +253,10 @@ def simulate_buck(
         outside [0, 1]), to study stability.
     N : int, default 5
         Order of the CFE + Tustin approximations (sliding surfaces), >= 1.
+    edge_rounding : bool, default False
+        With ``substeps``: switch at the substep midpoints instead, the
+        naive fixed-step switched simulation, first order in 1/substeps
+        (used to show convergence); the loop then runs on those states.
     law : {"discrete", "equivalent"}, default "discrete"
         Sliding-mode law: "discrete" picks d(k) so that the surface value
         predicted by the exact sampled model is exp(-T/tau_r) S(k);
@@ -314,7 +320,7 @@ def simulate_buck(
         ctrl_law: Callable[[float, float], float] = linear_law
     else:
         ctrl_law = _SlidingLaw(controller, m, vr, tau, order, mode, saturate)
-    fine_step = _fine_stepper(m, msub) if msub is not None else None
+    fine_step = _fine_stepper(m, msub, edge_rounding) if msub is not None else None
     xs = np.empty((2, n + 1))
     xs[:, 0] = x
     duty = np.empty(n)
@@ -357,20 +363,47 @@ def _step_any(m: BuckConverter, x: FloatArray, d: float) -> FloatArray:
     return np.asarray(m.Phi @ x + g)
 
 
-def _fine_stepper(m: BuckConverter, msub: int) -> Callable[[FloatArray, float], FloatArray]:
-    """Fixed-step switched integration of one period on ``msub`` substeps."""
+def _fine_stepper(
+    m: BuckConverter, msub: int, rounding: bool
+) -> Callable[[FloatArray, float], FloatArray]:
+    """Integrate one period on ``msub`` equal substeps.
+
+    Exact (a substep holding a switching instant is split there) unless
+    ``rounding``, which switches at the substep midpoints (first order).
+    """
     p = m.params
     h = p.T / msub
     phi_h = scipy.linalg.expm(m.A * h)
     gam_h = np.linalg.solve(m.A, (phi_h - np.eye(2)) @ m.B[:, 0]) * p.V_g
-    mid = (np.arange(msub) + 0.5) * h
+    edges = np.arange(msub + 1) * h
+
+    def part(x: FloatArray, a: float, b: float, on: bool) -> FloatArray:
+        """Exact flow over [a, b] with the switch on or off."""
+        if b <= a:
+            return x
+        ph = scipy.linalg.expm(m.A * (b - a))
+        g = np.linalg.solve(m.A, (ph - np.eye(2)) @ m.B[:, 0]) * p.V_g if on else 0.0
+        return np.asarray(ph @ x + g)
 
     def run(x: FloatArray, d: float) -> FloatArray:
-        on = (mid >= p.T * (1.0 - d) / 2.0) & (mid < p.T * (1.0 + d) / 2.0)
+        t1, t2 = p.T * (1.0 - d) / 2.0, p.T * (1.0 + d) / 2.0
         out = np.empty((2, msub + 1))
         out[:, 0] = x
         for j in range(msub):
-            out[:, j + 1] = phi_h @ out[:, j] + (gam_h if on[j] else 0.0)
+            a, b = edges[j], edges[j + 1]
+            xj = out[:, j]
+            if rounding:
+                mid = 0.5 * (a + b)
+                out[:, j + 1] = phi_h @ xj + (gam_h if t1 <= mid < t2 else 0.0)
+            elif t1 <= a and b <= t2:
+                out[:, j + 1] = phi_h @ xj + gam_h
+            elif b <= t1 or a >= t2:
+                out[:, j + 1] = phi_h @ xj
+            else:  # split at the switching instants inside [a, b]
+                c1, c2 = min(max(t1, a), b), min(max(t2, a), b)
+                y = part(xj, a, c1, False)
+                y = part(y, c1, c2, True)
+                out[:, j + 1] = part(y, c2, b, False)
         return out
 
     return run
