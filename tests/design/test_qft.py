@@ -77,20 +77,27 @@ def test_infeasible_bounds_reported(ps) -> None:
     assert not r.success and "allowed region" in r.message
 
 
-def test_book_specs_not_met_by_small_search(ps) -> None:
+@pytest.mark.parametrize("structure", ["follc", "fopid"])
+def test_small_search_is_judged_on_the_remeasurement(structure) -> None:
     # a seeded, tiny search: whatever it finds is re-measured and judged honestly
-    r = tune_qft(ps, SPECS, maxiter=3, seed=1)
-    a = r.achieved
-    again = measure_qft(r.controller, ps, SPECS)
-    assert a["pm_min"] == pytest.approx(again["pm_min"])
-    assert r.success == (
-        not [k for k in ("pm_min",) if a[k] < 49.9]
-        and a["stable"]
-        and a["s_db_max"] <= -19.9
-        and a["t_db_max"] <= -19.9
-        and abs(a["wcp"] - 0.01) <= 1e-5
-        and a["slack_min_db"] >= -0.1
+    ps = uncertain_plant(
+        lambda k, tau: fotf(f"{k}*exp(-5s)/({tau}s+1)"),
+        {"k": (2.0, 9.8), "tau": (380.0, 1200.0)},
+        nominal={"k": 3.13, "tau": 433.33},
+        n_grid=2,
     )
+    specs = QFTSpecs(omega=[0.002, 0.01, 0.1], wc=0.01, pm=50.0, noise=(10.0, -20.0),
+                     disturbance=(0.002, -20.0))  # fmt: skip
+    r = tune_qft(ps, specs, structure=structure, maxiter=1, seed=1)
+    a = r.achieved
+    again = measure_qft(r.controller, ps, specs)
+    for k in ("pm_min", "s_db_max", "t_db_max", "khf_db", "wcp"):
+        assert a[k] == pytest.approx(again[k])
+    assert a["wcp"] == pytest.approx(0.01, rel=1e-6)  # the gain is fixed by the crossover
+    ok = (a["stable"] and a["pm_min"] >= 49.9 and a["s_db_max"] <= -19.9
+          and a["t_db_max"] <= -19.9 and a["slack_min_db"] >= -0.1)  # fmt: skip
+    assert r.success == ok
+    assert set(r.params) >= ({"k", "lam1", "mu"} if structure == "follc" else {"Kp", "Ki", "Kd"})
 
 
 def test_bad_input(ps) -> None:
