@@ -74,7 +74,9 @@ def test_lab_canal_designs_and_margins() -> None:
 def test_simulate_canal_loop_matches_continuous_pi_at_small_dt() -> None:
     # second method: the sampled PI loop tends to the continuous loop as dt -> 0
     g = lab_canal().nominal
-    t, y, _u = simulate_canal_loop(g, PRINTED_PI, dt=0.01, horizon=60.0, substeps=1)
+    resp = simulate_canal_loop(g, PRINTED_PI, dt=0.01, horizon=60.0, substeps=1)
+    t, y = resp.time, resp.outputs[0]
+    assert resp.output_labels == ["y", "u"]
     C = foc.fotf("3.62 + 0.2/s")
     ref = foc.step_response(C * g / (1 + C * g), t)
     err = np.max(np.abs(y - np.asarray(ref.outputs)))
@@ -83,11 +85,11 @@ def test_simulate_canal_loop_matches_continuous_pi_at_small_dt() -> None:
 
 def test_table_16_1_nominal_and_memory_effect() -> None:
     g = lab_canal().nominal
-    assert _settling(*simulate_canal_loop(g, PRINTED_PI)[:2]) == pytest.approx(28.4, abs=0.3)
-    t, y, _ = simulate_canal_loop(g, PRINTED_FPI, eta=0.02)
-    assert _settling(t, y) == pytest.approx(28.4, abs=0.3)
+    assert _settling(simulate_canal_loop(g, PRINTED_PI)) == pytest.approx(28.4, abs=0.3)
+    resp = simulate_canal_loop(g, PRINTED_FPI, eta=0.02)
+    assert _settling(resp) == pytest.approx(28.4, abs=0.3)
     # GL memory N = 500: D^-0.37 has a finite DC gain and the FPI stalls
-    _, y5, _ = simulate_canal_loop(g, PRINTED_FPI, memory=500)
+    y5 = simulate_canal_loop(g, PRINTED_FPI, memory=500).outputs[0]
     assert y5[-1] == pytest.approx(0.853, abs=2e-3)
 
 

@@ -208,7 +208,7 @@ def simulate_canal_loop(
     eta: float = 0.0,
     horizon: float = 500.0,
     substeps: int = 10,
-) -> tuple[FloatArray, FloatArray, FloatArray]:
+) -> Any:
     """Unit-step response of a sampled GL controller on a canal plant.
 
     Parameters
@@ -236,10 +236,11 @@ def simulate_canal_loop(
 
     Returns
     -------
-    t, y, u : numpy.ndarray
-        Output times (step dt/substeps), the output y (reference 1 applied
-        at t = 0 to the error e = 1 - y) and the held control signal on the
-        same grid.
+    control.TimeResponseData
+        ``time`` on the grid of step dt/substeps; ``outputs`` of shape
+        (2, N) labelled "y" (the level, reference r = 1 applied at t = 0 to
+        the error e = 1 - y) and "u" (the held control signal at the plant
+        input, after the delay); ``inputs`` the reference.
 
     Raises
     ------
@@ -318,14 +319,25 @@ def simulate_canal_loop(
         x = AT @ x + BT * uin
     y[-1] = float(Cv @ x)
     uo[-1] = uh[n - d] if n >= d else 0.0
+    import control
+
     tt: FloatArray = np.arange(n * sub + 1, dtype=float) * h
-    return tt, y, uo
+    return control.TimeResponseData(
+        tt,
+        np.vstack([y, uo]),
+        inputs=np.ones_like(tt),
+        output_labels=["y", "u"],
+        input_labels=["r"],
+        title="sampled GL loop",
+    )
 
 
-def _settling(t: FloatArray, y: FloatArray) -> float:
+def _settling(resp: Any) -> float:
     """5 % settling time about 1 (last exit from the band, Book L7630)."""
     from ..analysis import step_info
 
+    t = np.asarray(resp.time, dtype=float)
+    y = np.asarray(resp.outputs[0], dtype=float)
     info = step_info(y, t, final_output=1.0, SettlingTimeThreshold=0.05)
     assert isinstance(info, dict)
     return float(info["SettlingTime"])
@@ -497,24 +509,23 @@ def lab_canal_study(*, simulate: bool = True, horizon: float = 500.0) -> LabCana
     if simulate:
         T = lc.sample_time
         s_pi = tuple(
-            _settling(*simulate_canal_loop(q, PRINTED_PI, dt=T, horizon=hz)[:2]) for q in plants
+            _settling(simulate_canal_loop(q, PRINTED_PI, dt=T, horizon=hz)) for q in plants
         )
         s_fp = tuple(
-            _settling(*simulate_canal_loop(q, PRINTED_FPI, dt=T, eta=0.02, horizon=hz)[:2])
+            _settling(simulate_canal_loop(q, PRINTED_FPI, dt=T, eta=0.02, horizon=hz))
             for q in plants
         )
         s_fn = tuple(
-            _settling(
-                *simulate_canal_loop(q, PRINTED_FPI, dt=T, eta=0.02, memory=500, horizon=hz)[:2]
-            )
+            _settling(simulate_canal_loop(q, PRINTED_FPI, dt=T, eta=0.02, memory=500, horizon=hz))
             for q in plants
         )
         f_n = tuple(
-            float(simulate_canal_loop(q, PRINTED_FPI, dt=T, memory=500, horizon=hz)[1][-1])
+            float(simulate_canal_loop(q, PRINTED_FPI, dt=T, memory=500, horizon=hz).outputs[0, -1])
             for q in plants
         )
         f_f = tuple(
-            float(simulate_canal_loop(q, PRINTED_FPI, dt=T, horizon=hz)[1][-1]) for q in plants
+            float(simulate_canal_loop(q, PRINTED_FPI, dt=T, horizon=hz).outputs[0, -1])
+            for q in plants
         )
     return LabCanalStudy(
         lam=float(f.params["lam"]),
