@@ -154,6 +154,8 @@ def test_pk8_sp_pid_not_reproducible(pk8: PK8CanalStudy) -> None:
     rhp = dict(r.sp_pid_rhp_roots)
     assert rhp[550.0] == 0 and rhp[650.0] == 0
     assert rhp[350.0] == 4
+    # 2 roots below the first crossing (338 s): 2 + 2 = 4 after it, as counted
+    assert rhp[200.0] == 2
     assert rhp[750.0] > 0 and rhp[1410.0] > 0
 
 
