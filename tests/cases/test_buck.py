@@ -247,6 +247,13 @@ def test_sliding_loops_reach_and_track(key: str) -> None:
     assert s.success
     assert s.v_c[-1] == pytest.approx(10.0, abs=0.01)
     assert np.ptp(s.duty[-20:]) < 1e-3  # no chattering at the sampling rate
+    # the discrete reaching law: S(k+1) = exp(-T/tau_r) S(k) while the duty is free
+    free = (s.duty[:-1] > 0) & (s.duty[:-1] < 1)
+    prev, nxt = s.S[:-1][free], s.S[1:][free]
+    head = np.abs(prev) > 1e-6 * abs(s.S[0])
+    assert head.sum() >= 10
+    np.testing.assert_allclose(nxt[head] / prev[head], np.exp(-0.5e-3 / 1e-3), rtol=1e-7)
+    assert abs(s.S[-1]) < 1e-9 * max(1.0, abs(s.S[0]))
 
 
 def test_book_equivalent_control_chatters_at_2khz() -> None:

@@ -67,6 +67,9 @@ class BuckSimulation:
     t_fine, i_L_fine, v_c_fine : numpy.ndarray
         Intra-period waveform on the substep grid (empty without
         ``substeps``).
+    S : numpy.ndarray
+        Sliding-surface value at each control instant (empty for the
+        linear designs).
     success : bool
         False if the loop diverged; the arrays then stop at the last
         finite sample (no NaN).
@@ -81,6 +84,7 @@ class BuckSimulation:
     t_fine: FloatArray
     i_L_fine: FloatArray
     v_c_fine: FloatArray
+    S: FloatArray
     success: bool
     message: str
 
@@ -164,6 +168,7 @@ class _SlidingLaw:
         self.d1m_q = _Peek(_cfe(1.0 - s.mu, T, n))  # D^(1-mu)(i_L - v_c/R)
         self.d1m_s = _Peek(_cfe(1.0 - s.mu, T, n))  # D^(1-mu) S
         self.rho = math.exp(-T / tau)
+        self.last_S = 0.0
 
     def _surface(self, i_l: float, v_c: float, commit: bool) -> float:
         s, C, R = self.s, self.p.C, self.p.R
@@ -177,6 +182,7 @@ class _SlidingLaw:
 
     def __call__(self, i_l: float, v_c: float) -> float:
         S = self._surface(i_l, v_c, commit=True)
+        self.last_S = S
         if self.law == "discrete":
             x = np.array([i_l, v_c])
             target = self.rho * S
@@ -306,6 +312,7 @@ def simulate_buck(
     msub = None if substeps is None else check_int("substeps", substeps, ge=1, le=10000)
     x = np.array([check_real("x0[0]", x0[0]), check_real("x0[1]", x0[1])], dtype=float)
     n = math.floor(te / p.T + 1e-9)
+    sliding: _SlidingLaw | None = None
     if isinstance(controller, BuckLinearDesign):
         if not math.isclose(controller.controller.dt, p.T, rel_tol=1e-12):
             raise ValueError(
@@ -319,11 +326,13 @@ def simulate_buck(
 
         ctrl_law: Callable[[float, float], float] = linear_law
     else:
-        ctrl_law = _SlidingLaw(controller, m, vr, tau, order, mode, saturate)
+        sliding = _SlidingLaw(controller, m, vr, tau, order, mode, saturate)
+        ctrl_law = sliding
     fine_step = _fine_stepper(m, msub, edge_rounding) if msub is not None else None
     xs = np.empty((2, n + 1))
     xs[:, 0] = x
     duty = np.empty(n)
+    surf = np.empty(n)
     fine: list[FloatArray] = [x[:, None]]
     ok, msg, last = True, f"completed {n} periods", n
     for k in range(n):
@@ -333,6 +342,8 @@ def simulate_buck(
             ok, msg, last = False, f"diverged: duty {d!r} at t = {k * p.T:.6g} s", k
             break
         duty[k] = d
+        if sliding is not None:
+            surf[k] = sliding.last_S
         if fine_step is None:
             x = _step_any(m, x, d)
         else:
@@ -350,7 +361,8 @@ def simulate_buck(
         tf = np.asarray(np.arange(wf.shape[1]) * (p.T / msub), dtype=float)
     else:
         wf, tf = np.empty((2, 0)), np.empty(0)
-    return BuckSimulation(t, xs[0], xs[1], duty[:last], tf, wf[0], wf[1], ok, msg)
+    sv = surf[:last] if sliding is not None else np.empty(0)
+    return BuckSimulation(t, xs[0], xs[1], duty[:last], tf, wf[0], wf[1], sv, ok, msg)
 
 
 def _step_any(m: BuckConverter, x: FloatArray, d: float) -> FloatArray:
