@@ -12,7 +12,10 @@ classical rules the book compares against (:func:`ziegler_nichols`,
 :func:`amigo`); the FO lead-lag compensator (:func:`follc`, :func:`tune_follc`,
 Book Ch. 8) and relay auto-tuning (:func:`relay_test`,
 :func:`autotune_fopid`, Book Ch. 9), whose controllers are exact
-:class:`FactorTF` models (real powers of binomials). Frequency-domain specs
+:class:`FactorTF` models (real powers of binomials); the CRONE controllers
+of the three generations (:func:`crone1`, :func:`crone2`, :func:`crone3`,
+Book §10.1) and QFT on a set of uncertain plants (:func:`uncertain_plant`,
+:func:`qft_bounds`, :func:`tune_qft`, Book §10.2). Frequency-domain specs
 are evaluated on the exact response.
 """
 
