@@ -418,8 +418,8 @@ def test_mittag_leffler_dense_sweep() -> None:
         tol = RTOL * abs(ref) + ATOL
         if g > 1 and abs(cmath.phase(complex(z))) >= 0.9 * a * math.pi:
             # remaining weak spot: a pole of order gamma next to (not on) the branch cut
-            # arg z = +-alpha pi at |z| ~ 15 (alpha ~ 0.75, gamma = 3): up to 7x the target
-            # (was 10x on and next to the rays before the recurrence in gamma)
+            # arg z = +-alpha pi at |z| ~ 15 (alpha ~ 0.75, gamma = 3): 4 points, up to 7.1x
+            # the target (was 10x, on the rays, before the recurrence in gamma)
             tol *= 8
         if abs(got - ref) > tol:
             failures.append((z, a, b, g, got, ref))
