@@ -29,7 +29,7 @@ from .._errors import FocontrolWarning
 from .._typing import ArrayLike, ComplexArray, FloatArray, IntArray
 from .._validation import as_float_array, check_int
 from ..lti._causality import noncausal_reason
-from ..lti._coerce import _is_control_lti, as_fotf, as_model
+from ..lti._coerce import _is_control_lti, as_fotf, as_model, is_implicit_model
 from ..lti.foss import FOSS
 from ..lti.fotf import FOTF, _asymptote_at_zero
 from ..lti.fpoly import ORDER_TOL, FPoly
@@ -145,7 +145,15 @@ def _default_omega(
     """python-control-like default grid: features +- 1 decade, log spaced."""
     if omega_limits is not None:
         return np.geomspace(omega_limits[0], omega_limits[1], omega_num)
-    feats = _features(model)
+    return _default_omega_from(_features(model), None, omega_num)
+
+
+def _default_omega_from(
+    feats: list[float], omega_limits: tuple[float, float] | None, omega_num: int
+) -> FloatArray:
+    """Log grid from feature frequencies +- 1 decade (or the given limits)."""
+    if omega_limits is not None:
+        return np.geomspace(omega_limits[0], omega_limits[1], omega_num)
     if not feats:
         feats = [1.0]
     lo = math.floor(math.log10(min(feats))) - 1
@@ -278,6 +286,32 @@ def _continuous_arg(p: FPoly, w: FloatArray) -> FloatArray:
     return out
 
 
+def _implicit_phase(g: Any, w: FloatArray) -> FloatArray:
+    """Continuous phase of an implicit model without an exact phase method.
+
+    G(j w) is sampled on a log grid (50 points per decade plus ``w``),
+    refined until the phase moves < pi/4 between samples, and unwrapped
+    from the principal argument at min(w).
+    """
+    lo, hi = float(np.min(w)), float(np.max(w))
+    base = np.geomspace(lo, hi, max(int(50 * math.log10(hi / lo)) + 2, 2)) if hi > lo else w
+    grid = np.unique(np.concatenate([base, w]))
+    H = np.asarray(g(1j * grid), dtype=complex)
+    grid, H = _refine_phase(g, grid, H)
+    out: FloatArray = np.interp(w, grid, np.unwrap(np.angle(H)))
+    return out
+
+
+def _model_phase(g: Any, w: FloatArray) -> FloatArray:
+    """Continuous phase (rad) of an FOTF or an implicit model (see ``is_implicit_model``)."""
+    if isinstance(g, FOTF):
+        return _exact_phase(g, w)
+    exact = getattr(g, "_exact_phase", None)
+    if callable(exact):
+        return np.asarray(exact(w), dtype=float)
+    return _implicit_phase(g, w)
+
+
 def _exact_phase(g: FOTF, w: FloatArray) -> FloatArray:
     """Principal-branch phase of G(j w) in radians, continuous in w.
 
@@ -344,12 +378,15 @@ def _sign_changes(y: FloatArray) -> IntArray:
 
 
 # ----------------------------------------------------------------- public API
-def _model_name(sysdata: Any, model: FOTF | FOSS) -> str:
+def _model_name(sysdata: Any, model: Any) -> str:
     """Label of a model: python-control's name, else the model string."""
     if _is_control_lti(sysdata):
         nm = str(getattr(sysdata, "name", "") or "")
         if nm:
             return nm
+    if is_implicit_model(model):
+        own = getattr(model, "name", None)
+        return own if isinstance(own, str) and own else repr(model)
     if isinstance(model, FOTF):
         return repr(model)
     if model.issiso():
@@ -371,8 +408,12 @@ def frequency_response(
 
     Parameters
     ----------
-    sysdata : FOTF, FOSS, control.TransferFunction, control.StateSpace or list
+    sysdata : FOTF, FOSS, control.TransferFunction, control.StateSpace, ImplicitTF, FactorTF or list
         System, or a list of systems (then a list of responses is returned).
+        An implicit model (:class:`focontrol.ident.ImplicitTF`,
+        :class:`focontrol.design.FactorTF`) is evaluated by its own
+        ``frequency_response``; its default grid spans its corner
+        frequencies +- 1 decade (FactorTF) or 1e-3..1e3 rad/s (ImplicitTF).
     omega : array_like of float, optional
         Frequencies in rad/s, 1-D, finite and > 0. Default: ``omega_num``
         log-spaced points one decade beyond the system's break frequencies
@@ -385,7 +426,8 @@ def frequency_response(
         Label of the returned FRD (its ``sysname``, which python-control's
         plots put in legends and titles; also its ``name`` when valid there).
         Default: the name of a python-control system, else the model string
-        (``repr`` of the FOTF, e.g. ``"1/(s^0.5 + 1)"``).
+        (``repr`` of the FOTF, e.g. ``"1/(s^0.5 + 1)"``; the ``name`` of an
+        ImplicitTF, the ``repr`` of a FactorTF).
 
     Returns
     -------
@@ -432,7 +474,8 @@ def frequency_response(
             for s in sysdata
         ]
         return control.FrequencyResponseList(out)
-    model = _coerce_model(sysdata, "sysdata")
+    implicit = is_implicit_model(sysdata)
+    model: Any = sysdata if implicit else _coerce_model(sysdata, "sysdata")
     if isinstance(model, FOTF):
         reason = noncausal_reason(model, "sysdata")
         if reason is not None:
@@ -452,7 +495,12 @@ def frequency_response(
                     f"omega_limits must be (wmin, wmax) with 0 < wmin < wmax, got {omega_limits!r}"
                 )
             lim = (float(lims[0]), float(lims[1]))
-        w = _default_omega(model, lim, omega_num)
+        if implicit:
+            brk = getattr(model, "_break_frequencies", None)
+            feats = [x for x in (brk() if callable(brk) else []) if math.isfinite(x) and x > 0]
+            w = _default_omega_from(feats or [0.01, 100.0], lim, omega_num)
+        else:
+            w = _default_omega(model, lim, omega_num)
     else:
         w = as_float_array("omega", omega, ndim=None)
         if w.ndim == 0:
@@ -462,7 +510,7 @@ def frequency_response(
         if w.size == 0 or np.any(w <= 0):
             bad = float(np.min(w)) if w.size else "an empty array"
             raise ValueError(f"omega must contain values > 0, got {bad}")
-    H = _response(model, w)
+    H = np.asarray(model.frequency_response(w), dtype=complex) if implicit else _response(model, w)
     label = _model_name(sysdata, model) if name is None else name
     kw: dict[str, Any] = {"return_magphase": True}
     if "." not in label:  # python-control's system names cannot contain "."

@@ -59,7 +59,7 @@ from ..fode import solve_linear_fode
 from ..lti import FOSS, FOTF, FPoly
 from ..special.convolution import causal_convolve, toeplitz_lower_solve
 from ..special.weights import lubich_weights
-from ._time_grid import default_grid
+from ._time_grid import DEFAULT_N, default_grid
 
 __all__ = [
     "DelayInterpolationWarning",
@@ -550,7 +550,7 @@ def _response_data(
     p: int,
     trace_types: list[str] | None = None,
 ) -> control.TimeResponseData:
-    label = method if method == "exact" else f"gl, order={p}"
+    label = method if method in ("exact", "talbot") else f"gl, order={p}"
     titles = {
         "step": "Step response",
         "impulse": "Impulse response",
@@ -583,9 +583,60 @@ def _response_data(
     return resp
 
 
+def _implicit_times(timepts: Any) -> FloatArray:
+    """Times of an implicit model's response: the given points, or 1001 up to a final time."""
+    if timepts is None:
+        raise ValueError(
+            "timepts is required for an implicit model (ImplicitTF, FactorTF): its time "
+            "scales are not known; pass a final time or increasing times >= 0"
+        )
+    if np.ndim(timepts) == 0:
+        tf = check_real("timepts", timepts, gt=0.0)
+        return np.linspace(0.0, tf, DEFAULT_N)
+    t = as_float_array("timepts", timepts)
+    if t.size < 1 or np.any(t < 0) or np.any(np.diff(t) <= 0):
+        raise ValueError(f"timepts must be increasing times >= 0, got {t.size} points")
+    return t
+
+
+def _implicit_standard(
+    sys: Any, timepts: Any, method: str, order: int | None, m: int
+) -> control.TimeResponseData:
+    """Step (m = 1) or impulse (m = 0) response of an implicit model by Talbot inversion."""
+    from ..ident import ImplicitTF
+    from .frequency import _model_name
+
+    if method != "auto":
+        raise ValueError(
+            f"method must be 'auto' for an implicit model (Talbot inversion), got {method!r}"
+        )
+    if order is not None:
+        raise ValueError(f"order must be None for an implicit model, got {order!r}")
+    t = _implicit_times(timepts)
+    name = _model_name(sys, sys)
+    g = sys if isinstance(sys, ImplicitTF) else ImplicitTF(lambda s: sys(s), name)
+    kind = "step" if m == 1 else "impulse"
+    r = g.step_response(t) if m == 1 else g.impulse_response(t)
+    y = np.asarray(r.outputs, dtype=float).reshape(1, 1, -1)
+    u = np.full((1, 1, t.size), 1.0 if m == 1 else 0.0)
+    plant = _Plant([[FOTF(1.0)]], None, name)
+    resp = _response_data(t, y, u, plant, kind, "talbot", 0, [kind])
+    resp.method = "talbot"
+    resp.order = None
+    if m == 1:
+        with np.errstate(all="ignore"):
+            dc = complex(sys(np.asarray(0j)))
+        resp.dcgain = np.array([[dc.real if np.isfinite(dc) else math.inf]])
+    return resp
+
+
 def _standard(
     sys: Any, timepts: Any, method: str, order: int | None, m: int
 ) -> control.TimeResponseData:
+    from ..lti._coerce import is_implicit_model
+
+    if is_implicit_model(sys):
+        return _implicit_standard(sys, timepts, method, order, m)
     plant = _plant(sys)
     if order is None:
         p = _DEFAULT_GL_ORDER if method == "gl" else _DEFAULT_ORDER
@@ -651,9 +702,12 @@ def step_response(
 
     Parameters
     ----------
-    sys : FOTF, FOSS, control.TransferFunction or float
+    sys : FOTF, FOSS, control.TransferFunction, float, ImplicitTF or FactorTF
         Causal model; a FOSS may be MIMO (one trace per input). A FOSS's own
         ``x0`` is not used (zero initial state, as python-control's default).
+        An implicit model (:class:`focontrol.ident.ImplicitTF`,
+        :class:`focontrol.design.FactorTF`) is inverted numerically: see
+        Notes.
     timepts : array_like or float, optional
         Uniform grid t_k = k h from 0; any increasing times >= 0 (the exact
         method only); the final time (then the step is chosen); or None:
@@ -725,6 +779,18 @@ def step_response(
     Mittag-Leffler function times the cancellation of the partial
     fractions; O(N n).
 
+    Implicit models (ImplicitTF, FactorTF, which is wrapped as the
+    ImplicitTF of its exact evaluation): numerical Laplace inversion of
+    G(s)/s on the fixed Talbot contour with 20 nodes
+    (:meth:`focontrol.ident.ImplicitTF.step_response`), ``method`` must be
+    "auto" (reported as "talbot") and ``order`` None; ``timepts`` is
+    required (a final time gives 1001 uniform samples; any increasing
+    times >= 0 are accepted). Accuracy about 1e-12 relative when the
+    singularities of G lie on or near the negative real axis (1.2e-13
+    absolute for (1 + s)^-0.5 against erf(sqrt(t)), tested); lightly
+    damped poles outside the contour give wrong values, which the check
+    with 26 nodes reports by an AccuracyWarning. O(20 N) evaluations of G.
+
     References
     ----------
     Book §2.2.2, eqs. (2.33)-(2.38); §2.3.3.1, eqs. (2.70)-(2.73);
@@ -752,8 +818,9 @@ def impulse_response(
 
     Parameters
     ----------
-    sys : FOTF, FOSS, control.TransferFunction or float
-        Causal model (MIMO FOSS: one trace per input).
+    sys : FOTF, FOSS, control.TransferFunction, float, ImplicitTF or FactorTF
+        Causal model (MIMO FOSS: one trace per input); implicit models as
+        for :func:`step_response`.
     timepts : array_like or float, optional
         As for :func:`step_response`.
     method : {"auto", "gl", "exact"}, default "auto"
@@ -798,7 +865,10 @@ def impulse_response(
     error is O(h^p) at fixed t > 0, integer-order models included (checked
     against ``control.impulse_response``). Loop-delay models use the
     difference quotient of the step response (first order). Cost as
-    :func:`step_response`.
+    :func:`step_response`. Implicit models: Talbot inversion of G(s) with
+    the accuracy stated in :func:`step_response`; the sample at t = 0 is
+    NaN (not computed: the impulse response of an FO model is usually
+    singular there).
 
     References
     ----------

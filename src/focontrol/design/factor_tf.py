@@ -154,6 +154,27 @@ class FactorTF:
             ph = ph + e * (np.arctan2(a * w, b) - np.arctan2(c * w, d))
         return ph
 
+    def _exact_phase(self, omega: ArrayLike) -> Any:
+        """Continuous phase (rad) of H(j omega), omega > 0, anchored at omega -> 0.
+
+        The factors' phase plus the exact phase of ``rest``: the protocol
+        method the Bode and Nichols plots use.
+        """
+        from ._factor_loop import loop_phase
+
+        return loop_phase(self, np.asarray(omega, dtype=float))
+
+    def _break_frequencies(self) -> list[float]:
+        """Corner frequencies b/a, d/c of the factors and the break frequencies of ``rest``."""
+        out = [
+            x / y for a, b, c, d, _e in self.factors for x, y in ((b, a), (d, c)) if x > 0 and y > 0
+        ]
+        if self.rest is not None:
+            from ..analysis.frequency import _features
+
+            out.extend(_features(self.rest))
+        return out
+
     def log_derivative(self, s: complex) -> complex:
         """s H'(s)/H(s) of the factors (the FOTF part excluded)."""
         out = 0j

@@ -6,6 +6,10 @@ model string such as ``"exp(-0.5s)/(s^0.5+1)"`` (parsed by
 continuous-time python-control ``TransferFunction``/``StateSpace``.
 :func:`as_fotf` does the same for entry points that need a SISO transfer
 function. Both raise TypeError naming the argument and the accepted kinds.
+:func:`is_implicit_model` recognizes the exact irrational models
+(:class:`focontrol.ident.ImplicitTF`, :class:`focontrol.design.FactorTF`) by
+their protocol, so that the analysis front doors accept them without
+importing the packages that define them.
 """
 
 from __future__ import annotations
@@ -15,7 +19,7 @@ from typing import Any
 from .foss import FOSS
 from .fotf import FOTF, _is_scalar
 
-__all__ = ["MODEL_KINDS", "as_fotf", "as_model"]
+__all__ = ["MODEL_KINDS", "as_fotf", "as_model", "is_implicit_model"]
 
 #: The accepted kinds, as error messages list them.
 MODEL_KINDS = (
@@ -27,6 +31,40 @@ MODEL_KINDS = (
 def _is_control_lti(x: object) -> bool:
     mod = type(x).__module__
     return mod.startswith("control") and type(x).__name__ in ("TransferFunction", "StateSpace")
+
+
+def is_implicit_model(x: object) -> bool:
+    """True for an exact SISO model given by its evaluation only.
+
+    The protocol: ``x(s)`` evaluates G(s) on a complex array,
+    ``x.frequency_response(omega)`` gives G(j omega) and ``x.to_frd(omega)``
+    a python-control FRD; an optional ``x._exact_phase(omega)`` gives the
+    continuous phase in radians. :class:`focontrol.ident.ImplicitTF` and
+    :class:`focontrol.design.FactorTF` follow it; FOTF, FOSS and
+    python-control systems do not count.
+
+    Parameters
+    ----------
+    x : object
+        Any object.
+
+    Returns
+    -------
+    bool
+        Whether ``x`` follows the protocol.
+
+    References
+    ----------
+    Book §8.1, eq. (8.1) and §14.5, eqs. (14.17)-(14.19) (irrational FO
+    models).
+    """
+    if isinstance(x, (FOTF, FOSS, str)) or _is_control_lti(x):
+        return False
+    return (
+        callable(x)
+        and callable(getattr(x, "frequency_response", None))
+        and callable(getattr(x, "to_frd", None))
+    )
 
 
 def as_model(sys: Any, name: str = "sys") -> FOTF | FOSS:

@@ -29,17 +29,18 @@ def _frd(sysdata: Any, omega: ArrayLike | None, omega_limits: Any, omega_num: in
 
 
 def _models(sysdata: Any) -> list[Any]:
-    from ..lti._coerce import as_model
+    from ..lti._coerce import as_model, is_implicit_model
 
     items = list(sysdata) if isinstance(sysdata, (list, tuple)) else [sysdata]
-    return [as_model(x, "sysdata") for x in items]
+    return [x if is_implicit_model(x) else as_model(x, "sysdata") for x in items]
 
 
 def _channel(model: Any, i: int, j: int) -> Any:
-    """The FOTF from input j to output i of an FOTF or FOSS."""
+    """The FOTF from input j to output i of an FOTF or FOSS (an implicit model as is)."""
+    from ..lti._coerce import is_implicit_model
     from ..lti.fotf import FOTF
 
-    if isinstance(model, FOTF):
+    if isinstance(model, FOTF) or is_implicit_model(model):
         return model
     g = model.to_fotf()
     return g if isinstance(g, FOTF) else g[i][j]
@@ -55,7 +56,7 @@ def _set_exact_phase(cp: Any, models: list[Any], kw: dict[str, Any]) -> None:
     """Replace python-control's unwrapped phase curves by the exact phase."""
     import control
 
-    from ..analysis.frequency import _exact_phase
+    from ..analysis.frequency import _model_phase
 
     if not kw.get("plot_phase", True):
         return
@@ -71,7 +72,7 @@ def _set_exact_phase(cp: Any, models: list[Any], kw: dict[str, Any]) -> None:
                     continue
                 x = np.asarray(line.get_xdata(), dtype=float)
                 w = 2 * math.pi * x if hz else x
-                line.set_ydata(scale * _exact_phase(_channel(models[k], i, j), w))
+                line.set_ydata(scale * _model_phase(_channel(models[k], i, j), w))
             ax = cp.axes[row, j]
             ax.relim()
             ax.autoscale_view()
@@ -82,12 +83,16 @@ def _encirclements(g: Any) -> int | None:
 
     Z and P are the right-half-plane zeros of the closed-loop and open-loop
     denominators, from :func:`focontrol.stability`; None when either is not
-    decided (or infinite).
+    decided (or infinite), and for an implicit model (no argument principle
+    of its own here).
     """
     from .._errors import NumericalError
     from ..analysis.stability import stability
+    from ..lti._coerce import is_implicit_model
     from ..lti.interconnect import feedback
 
+    if is_implicit_model(g):
+        return None
     try:
         p = stability(g).n_unstable
         z = stability(feedback(g)).n_unstable
@@ -138,8 +143,9 @@ def bode_plot(
 
     Parameters
     ----------
-    sysdata : FOTF, FOSS, control LTI system or list of them
-        System(s) to plot.
+    sysdata : FOTF, FOSS, control LTI system, ImplicitTF, FactorTF or list of them
+        System(s) to plot (an implicit model is evaluated by its own
+        ``frequency_response``).
     omega : array_like of float, optional
         Frequencies in rad/s (> 0); default as
         :func:`focontrol.frequency_response`.
@@ -189,9 +195,9 @@ def bode_plot(
     models = _models(sysdata)
     if exact and len(models) == 1:
         # python-control unwraps from its own start in [-360, 0] deg: anchor it
-        from ..analysis.frequency import _exact_phase
+        from ..analysis.frequency import _model_phase
 
-        ph0 = float(_exact_phase(_channel(models[0], 0, 0), frd.omega[:1])[0])
+        ph0 = float(_model_phase(_channel(models[0], 0, 0), frd.omega[:1])[0])
         kw["initial_phase"] = math.degrees(ph0) if _deg(kw) else ph0
     cp = control.bode_plot(frd, **kw)
     if exact:
@@ -226,8 +232,9 @@ def nyquist_plot(
 
     Parameters
     ----------
-    sysdata : FOTF, FOSS, control LTI system or list of them
-        System(s) to plot.
+    sysdata : FOTF, FOSS, control LTI system, ImplicitTF, FactorTF or list of them
+        System(s) to plot (an implicit model is evaluated by its own
+        ``frequency_response``).
     omega : array_like of float, optional
         Frequencies in rad/s (> 0).
     omega_limits : tuple of 2 floats, optional
@@ -258,7 +265,8 @@ def nyquist_plot(
     Z - P from focontrol's argument principle (:func:`focontrol.stability`
     of the closed loop and of L, Book §2.3.2.3), so no spurious warning is
     issued. Legends show the model strings. Cost O(n_terms N) plus two
-    stability tests.
+    stability tests. For an implicit model (ImplicitTF, FactorTF) only the
+    curve is drawn: its count is None.
 
     References
     ----------
@@ -283,8 +291,9 @@ def nichols_plot(
 
     Parameters
     ----------
-    sysdata : FOTF, FOSS, control LTI system or list of them
-        System(s) to plot.
+    sysdata : FOTF, FOSS, control LTI system, ImplicitTF, FactorTF or list of them
+        System(s) to plot (an implicit model is evaluated by its own
+        ``frequency_response``).
     omega : array_like of float, optional
         Frequencies in rad/s (> 0).
     omega_limits : tuple of 2 floats, optional
@@ -311,7 +320,9 @@ def nichols_plot(
     The phase axis is the exact principal-branch phase, continuous in omega
     and anchored at its low-frequency asymptote (see :func:`bode_plot`);
     the M/N grid (``plot_kwargs={"grid": False}`` to omit it) is drawn
-    around it. Cost O(n_terms N).
+    around it (for an implicit model: its ``_exact_phase`` when it has one,
+    as FactorTF, else the phase unwrapped on a grid of at least 50 points
+    per decade refined to steps < 45 deg). Cost O(n_terms N).
 
     References
     ----------
@@ -319,7 +330,7 @@ def nichols_plot(
     """
     import control
 
-    from ..analysis.frequency import _exact_phase
+    from ..analysis.frequency import _model_phase
 
     frd = _frd(sysdata, omega, omega_limits, omega_num)
     kw = _kwargs(plot_kwargs)
@@ -329,7 +340,7 @@ def nichols_plot(
     frds = frd if isinstance(frd, list) else [frd]
     for k, lines in enumerate(np.atleast_1d(cp.lines)):
         g = _channel(models[k], 0, 0)
-        lines[0].set_xdata(np.degrees(_exact_phase(g, np.asarray(frds[k].omega, dtype=float))))
+        lines[0].set_xdata(np.degrees(_model_phase(g, np.asarray(frds[k].omega, dtype=float))))
     ax = cp.axes.ravel()[0]
     ax.relim()
     ax.autoscale_view()
