@@ -122,6 +122,14 @@ _TUNE_CASES = {
         {"Kss": 10.0, "wc": 5.0, "pm": 50.0, "alpha": "flat", "lag": "literal",
          "alpha_max": 1.5, "x_min": 0.001},
     ),
+    "autotune": (
+        ["P", "--wc", "2.3", "--pm", "60", "--d", "6", "--delays", "0.1", "0.04",
+         "--hysteresis", "0.01", "--tol", "0.002", "--zero-at", "wc", "--mu", "0.9",
+         "--x-min", "0.001", "--pm-tol", "3", "--wc-tol", "0.05"],
+        {"wc": 2.3, "pm": 60.0, "d": 6.0, "delays": (0.1, 0.04), "hysteresis": 0.01,
+         "tol": 0.002, "zero_at": "wc", "mu": 0.9, "x_min": 0.001, "pm_tol": 3.0,
+         "wc_tol": 0.05},
+    ),
     "crone1": (
         ["P", "--wc", "1", "--pm", "60", "--band", "0.01", "100", "--gain-range", "0.5", "2"],
         {"wc": 1.0, "pm": 60.0, "band": (0.01, 100.0), "gain_range": (0.5, 2.0)},
