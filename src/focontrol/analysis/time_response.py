@@ -748,7 +748,9 @@ def step_response(
     ValueError
         If ``timepts`` is not increasing and >= 0, or not a uniform grid
         from 0 for the gl method, ``order`` is outside 1..6, ``method`` is
-        unknown, or ``method="exact"`` is asked for a non-commensurate model.
+        unknown, or ``method="exact"`` is asked for a non-commensurate model;
+        for an implicit model, if ``timepts`` is None, ``method`` is not
+        "auto" or ``order`` is given.
     NumericalError
         If the Toeplitz solve or the partial fractions fail.
 
@@ -757,9 +759,11 @@ def step_response(
     DelayInterpolationWarning
         If the delay is not a multiple of h on a grid you gave (gl).
     AccuracyWarning
-        If "auto" reached 131,072 internal samples before its error target,
-        or the default grid (at its cap) has fewer than 25 samples per
-        period of a lightly damped mode.
+        If the Talbot inversion of an implicit model with 20 and 26 nodes
+        differs by more than 1e-6 of the response's scale, or "auto"
+        reached 131,072 internal samples before its error target, or the
+        default grid (at its cap) has fewer than 25 samples per period of
+        a lightly damped mode.
 
     Notes
     -----
