@@ -190,3 +190,15 @@ def test_step_response_of_lightly_damped_implicit_model_warns() -> None:
     G = ImplicitTF(lambda s: 1.0 / (s**2 + 0.01 * s + 400.0), "resonance")
     with pytest.warns(foc.AccuracyWarning, match="Talbot"):
         foc.step_response(G, np.linspace(0.0, 20.0, 21))
+
+
+@pytest.mark.parametrize("k", [0.5, 3.0])
+def test_nyquist_count_of_factor_tf_matches_the_fotf_argument_principle(k: float) -> None:
+    from focontrol.plot._freq import _nyquist_responses
+
+    P = foc.fotf("exp(-s)/(s^2 + 2s + 1)")
+    H = FactorTF(k, ((1.0, 1.0, 0.1, 1.0, 1.0),), P)  # exponent 1: an FOTF too
+    G = k * foc.fotf("(s + 1)/(0.1s + 1)") * P
+    rs = _nyquist_responses([H, G, binomial_factor(1.0, -0.5)], W, None, 1000)
+    assert rs[0].count == rs[1].count == (0 if k < 1 else 2)
+    assert rs[2].count is None  # an ImplicitTF has no count of its own

@@ -164,6 +164,25 @@ class FactorTF:
 
         return loop_phase(self, np.asarray(omega, dtype=float))
 
+    def _encirclements(self) -> int | None:
+        """Clockwise encirclements of -1 by H(j omega): Z - P (argument principle).
+
+        Z from the Nyquist count of :func:`~focontrol.design._factor_loop.nyquist_unstable`
+        (reference frequency: the geometric mean of the break frequencies),
+        P the right-half-plane poles of ``rest``; None when either is not
+        decided. The protocol method of the Nyquist plot.
+        """
+        from ..analysis.stability import stability
+        from ._factor_loop import nyquist_unstable
+
+        br = self._break_frequencies()
+        wref = math.exp(sum(math.log(x) for x in br) / len(br)) if br else 1.0
+        z = nyquist_unstable(self, wref)
+        p = 0.0 if self.rest is None else float(stability(self.rest).n_unstable)
+        if not (math.isfinite(z) and math.isfinite(p)):
+            return None
+        return int(z) - int(p)
+
     def _break_frequencies(self) -> list[float]:
         """Corner frequencies b/a, d/c of the factors and the break frequencies of ``rest``."""
         out = [

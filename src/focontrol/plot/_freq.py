@@ -83,8 +83,8 @@ def _encirclements(g: Any) -> int | None:
 
     Z and P are the right-half-plane zeros of the closed-loop and open-loop
     denominators, from :func:`focontrol.stability`; None when either is not
-    decided (or infinite), and for an implicit model (no argument principle
-    of its own here).
+    decided (or infinite). An implicit model gives its own
+    ``_encirclements()`` (FactorTF does), else None.
     """
     from .._errors import NumericalError
     from ..analysis.stability import stability
@@ -92,7 +92,8 @@ def _encirclements(g: Any) -> int | None:
     from ..lti.interconnect import feedback
 
     if is_implicit_model(g):
-        return None
+        own = getattr(g, "_encirclements", None)
+        return own() if callable(own) else None
     try:
         p = stability(g).n_unstable
         z = stability(feedback(g)).n_unstable
@@ -265,8 +266,9 @@ def nyquist_plot(
     Z - P from focontrol's argument principle (:func:`focontrol.stability`
     of the closed loop and of L, Book §2.3.2.3), so no spurious warning is
     issued. Legends show the model strings. Cost O(n_terms N) plus two
-    stability tests. For an implicit model (ImplicitTF, FactorTF) only the
-    curve is drawn: its count is None.
+    stability tests. A FactorTF counts by its own argument principle (the
+    Nyquist test of 1 + L along j omega); for an ImplicitTF only the curve
+    is drawn (count None).
 
     References
     ----------
