@@ -196,6 +196,16 @@ def fractional_reset_df(omega: float, alpha: float) -> complex:
 # --------------------------------------------------------------------- stepping
 
 
+def _interpolant(now: float, last: float, before: float, n: int) -> tuple[float, float]:
+    """(b, c) of p(s) = last + b s + c s^2 through the samples at s = -1, 0, 1.
+
+    With fewer than three samples (n < 2) the line through the last two.
+    """
+    if n >= 2:
+        return 0.5 * (now - before), 0.5 * (now - 2.0 * last + before)
+    return now - last, 0.0
+
+
 def _crossing(u1: float, b: float, cc: float, u2: float) -> float:
     """Root in (0, 1] of u1 + b s + cc s^2 (u1 and u2 = p(1) of opposite sign)."""
     s_lin = u1 / (u1 - u2)
@@ -249,10 +259,7 @@ class _Device:
         crossed = False
         s = 1.0
         if n >= 1:
-            if n >= 2:
-                b, cc = 0.5 * (u - u0), 0.5 * (u - 2.0 * u1 + u0)
-            else:
-                b, cc = u - u1, 0.0
+            b, cc = _interpolant(u, u1, u0, n)
 
             def integ(sv: float) -> float:
                 return dt * sv * (u1 + sv * (0.5 * b + sv * cc / 3.0))
@@ -290,11 +297,9 @@ class _Device:
             z = float(C @ xf) + float(D) * u
             zr = float(x[_ZR])
             if crossed:
-                z1, z0 = float(x[_Z1]), float(x[_Z0])
-                if n >= 2:
-                    zr = z1 + s * (0.5 * (z - z0) + s * 0.5 * (z - 2.0 * z1 + z0))
-                else:
-                    zr = z1 + s * (z - z1)
+                z1 = float(x[_Z1])
+                bz, cz = _interpolant(z, z1, float(x[_Z0]), n)
+                zr = z1 + s * (bz + s * cz)
             xn[_ZR] = zr
             xn[_Z0], xn[_Z1] = x[_Z1], z
             xn[_HEAD:] = A @ xf + B * u
@@ -330,9 +335,7 @@ def _device(kind: str, dt: Any, theta: Any, alpha: Any, band: tuple[Any, Any], N
 
 
 def _block(dev: _Device, inputs: str, outputs: str, name: str | None) -> Any:
-    import control
-
-    from ..sim.blocks import _signal_list
+    from ..sim.blocks import _siso_block
 
     def upd(t: float, x: FloatArray, u: FloatArray, p: Any) -> FloatArray:
         return dev.step(float(t), x, float(u[0]))[0]
@@ -341,15 +344,7 @@ def _block(dev: _Device, inputs: str, outputs: str, name: str | None) -> Any:
         return np.array([dev.step(float(t), x, float(u[0]))[1]])
 
     states = _STATE_NAMES + [f"xf[{i}]" for i in range(dev.nf)]
-    return control.nlsys(
-        upd,
-        out,
-        inputs=_signal_list("inputs", inputs, 1),
-        outputs=_signal_list("outputs", outputs, 1),
-        states=states,
-        dt=dev.dt,
-        name=name,
-    )
+    return _siso_block(upd, out, inputs, outputs, name, states=states, dt=dev.dt)
 
 
 def clegg_integrator(
