@@ -17,7 +17,14 @@ import numpy as np
 from .._errors import NumericalError
 from ..lti.fpoly import FPoly
 from ..lti.sheet_roots import _estimate, count_sheet_roots, sheet_roots
-from .stability import StabilityReport, _fmt_c, _fmt_order
+from .stability import (
+    _INTEGRATOR_NOTE,
+    StabilityReport,
+    _axis_note,
+    _fmt_c,
+    _fmt_order,
+    _marginal_message,
+)
 
 __all__: list[str] = []
 
@@ -70,23 +77,13 @@ def sheet_report(
         ex = ", ".join(_fmt_c(complex(s)) for s in sorted(poles[unst], key=lambda z: -z.real)[:4])
         msg = f"unstable: {n_unst} pole(s) in the right half-plane Re s > 0 (s = {ex}); {basis}"
     else:
-        parts = []
-        if has_zero:
-            parts.append(
-                "a pole at s = 0 (the denominator has a factor s^a: an integrator of "
-                "integer or fractional order), whose step response grows without bound"
-            )
+        parts = [_INTEGRATOR_NOTE] if has_zero else []
         if boundary:
-            parts.append(
-                "poles on the imaginary axis at s = "
-                + ", ".join(f"+-{w:.6g}j" for w in boundary)
-                + ", a sustained oscillation"
-            )
-        msg = (
-            "marginally stable (not BIBO stable, but no pole in Re s > 0): "
-            + "; ".join(parts)
-            + f". {basis}. A loop closed around such a system can be stable: test the "
-            "closed loop itself"
+            parts.append(_axis_note(boundary))
+        msg = _marginal_message(
+            parts,
+            f". {basis}. A loop closed around such a system can be stable: test the "
+            "closed loop itself",
         )
     return StabilityReport(stable, marginal, "principal-sheet", q, roots, allp, n_unst, mam, msg)
 
@@ -112,10 +109,6 @@ def _count_report(
         parts = (["a pole at s = 0 (an integrator)"] if has_zero else []) + (
             [f"{cnt.on_rays} pole(s) on the imaginary axis"] if cnt.on_rays else []
         )
-        msg = (
-            "marginally stable (not BIBO stable, but no pole in Re s > 0): "
-            + "; ".join(parts)
-            + f"; {basis}"
-        )
+        msg = _marginal_message(parts, f"; {basis}")
     poles = np.zeros(1, dtype=complex) if has_zero else empty
     return StabilityReport(stable, marginal, "argument-principle", q, empty, poles, n, None, msg)

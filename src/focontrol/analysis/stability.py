@@ -122,6 +122,29 @@ def _fmt_order(a: float) -> str:
     return f"{a:.10g}"
 
 
+#: Why a pole at s = 0 makes a system only marginally stable.
+_INTEGRATOR_NOTE = (
+    "a pole at s = 0 (the denominator has a factor s^a: an integrator of "
+    "integer or fractional order), whose step response grows without bound"
+)
+
+
+def _axis_note(omegas: Any, detail: str = "") -> str:
+    """Note on the imaginary-axis poles +-j omega (``detail`` after the list)."""
+    return (
+        "poles on the imaginary axis at s = "
+        + ", ".join(f"+-{w:.6g}j" for w in omegas)
+        + f"{detail}, a sustained oscillation"
+    )
+
+
+def _marginal_message(notes: list[str], tail: str) -> str:
+    """The marginal-stability verdict: the notes joined, then ``tail``."""
+    return (
+        "marginally stable (not BIBO stable, but no pole in Re s > 0): " + "; ".join(notes) + tail
+    )
+
+
 # ------------------------------------------------------------------ Matignon
 def _matignon(
     lam: ComplexArray, q: float, n_zero: int, tol: float, what: str, integer: bool
@@ -171,24 +194,14 @@ def _matignon(
             f"{basis}, smallest margin |arg lambda| - q pi/2 = {mam:.4g} rad"
         )
     else:
-        parts = []
-        if n_zero:
-            parts.append(
-                "a pole at s = 0 (the denominator has a factor s^a: an integrator of "
-                "integer or fractional order), whose step response grows without bound"
-            )
+        parts = [_INTEGRATOR_NOTE] if n_zero else []
         if boundary:
             ws = sorted({round(abs(b.imag), 12) for b in boundary})
-            parts.append(
-                "poles on the imaginary axis at s = "
-                + ", ".join(f"+-{w:.6g}j" for w in ws)
-                + " (|arg lambda| = q pi/2), a sustained oscillation"
-            )
-        msg = (
-            "marginally stable (not BIBO stable, but no pole in Re s > 0): "
-            + "; ".join(parts)
-            + f". {basis}. A loop closed around such a system (e.g. with a PI^lambda "
-            "controller) can be stable: test the closed loop itself"
+            parts.append(_axis_note(ws, " (|arg lambda| = q pi/2)"))
+        msg = _marginal_message(
+            parts,
+            f". {basis}. A loop closed around such a system (e.g. with a PI^lambda "
+            "controller) can be stable: test the closed loop itself",
         )
     return StabilityReport(stable, marginal, "matignon", q, roots, poles, n_unst, mam, msg)
 
@@ -406,16 +419,11 @@ def _argument_principle(D: FPoly, what: str) -> StabilityReport:
                 "whose step response grows without bound"
             )
         if n_axis:
-            notes.append(
-                "poles on the imaginary axis at s = "
-                + ", ".join(f"+-{x:.6g}j" for x in axis_u)
-                + ", a sustained oscillation"
-            )
-        msg = (
-            "marginally stable (not BIBO stable, but no pole in Re s > 0): "
-            + "; ".join(notes)
-            + f"; {basis}. A loop closed around such a system can be stable: test the "
-            "closed loop itself"
+            notes.append(_axis_note(axis_u))
+        msg = _marginal_message(
+            notes,
+            f"; {basis}. A loop closed around such a system can be stable: test the "
+            "closed loop itself",
         )
     return StabilityReport(stable, marginal, "argument-principle", None, empty, poles, n, None, msg)
 
