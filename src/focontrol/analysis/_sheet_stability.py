@@ -21,6 +21,7 @@ from .stability import (
     _INTEGRATOR_NOTE,
     StabilityReport,
     _axis_note,
+    _closed_loop_advice,
     _fmt_c,
     _fmt_order,
     _marginal_message,
@@ -80,11 +81,7 @@ def sheet_report(
         parts = [_INTEGRATOR_NOTE] if has_zero else []
         if boundary:
             parts.append(_axis_note(boundary))
-        msg = _marginal_message(
-            parts,
-            f". {basis}. A loop closed around such a system can be stable: test the "
-            "closed loop itself",
-        )
+        msg = _marginal_message(parts, f". {basis}. {_closed_loop_advice()}")
     return StabilityReport(stable, marginal, "principal-sheet", q, roots, allp, n_unst, mam, msg)
 
 

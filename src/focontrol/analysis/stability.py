@@ -145,6 +145,11 @@ def _marginal_message(notes: list[str], tail: str) -> str:
     )
 
 
+def _closed_loop_advice(example: str = "") -> str:
+    """The closing advice of a marginal verdict (``example``: after "system")."""
+    return f"A loop closed around such a system{example} can be stable: test the closed loop itself"
+
+
 # ------------------------------------------------------------------ Matignon
 def _matignon(
     lam: ComplexArray, q: float, n_zero: int, tol: float, what: str, integer: bool
@@ -198,11 +203,8 @@ def _matignon(
         if boundary:
             ws = sorted({round(abs(b.imag), 12) for b in boundary})
             parts.append(_axis_note(ws, " (|arg lambda| = q pi/2)"))
-        msg = _marginal_message(
-            parts,
-            f". {basis}. A loop closed around such a system (e.g. with a PI^lambda "
-            "controller) can be stable: test the closed loop itself",
-        )
+        advice = _closed_loop_advice(" (e.g. with a PI^lambda controller)")
+        msg = _marginal_message(parts, f". {basis}. {advice}")
     return StabilityReport(stable, marginal, "matignon", q, roots, poles, n_unst, mam, msg)
 
 
@@ -420,11 +422,7 @@ def _argument_principle(D: FPoly, what: str) -> StabilityReport:
             )
         if n_axis:
             notes.append(_axis_note(axis_u))
-        msg = _marginal_message(
-            notes,
-            f"; {basis}. A loop closed around such a system can be stable: test the "
-            "closed loop itself",
-        )
+        msg = _marginal_message(notes, f"; {basis}. {_closed_loop_advice()}")
     return StabilityReport(stable, marginal, "argument-principle", None, empty, poles, n, None, msg)
 
 
