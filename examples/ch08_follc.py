@@ -47,7 +47,6 @@ def regions() -> None:
     )
     ax.legend()
     fig.savefig(OUT / "ch08_regions.png", dpi=120)
-    plt.close(fig)
 
 
 def example_8_3() -> list[tuple[str, foc.FactorTF]]:
@@ -100,7 +99,6 @@ def bode(designs: list[tuple[str, foc.FactorTF]]) -> None:
     a2.set(ylabel="arg C (deg)", xlabel="omega (rad/s)")
     a1.legend()
     fig.savefig(OUT / "ch08_bode.png", dpi=120)
-    plt.close(fig)
 
 
 def fit(C: foc.FactorTF, order: int = 5) -> foc.FOTF:
@@ -141,7 +139,6 @@ def servos() -> None:
         ax.set(title=f"{name} servo, FOLLC (integer fit)", xlabel="t (s)")
         ax.legend()
     fig.savefig(OUT / "ch08_servo_steps.png", dpi=120)
-    plt.close(fig)
 
 
 if __name__ == "__main__":

@@ -47,7 +47,6 @@ def relay_traces() -> None:
     ax.set(xlabel="t (s)", title="relay oscillation, 1/(s+1)^3", xlim=(0, 40))
     ax.legend()
     fig.savefig(OUT / "ch09_relay.png", dpi=120)
-    plt.close(fig)
 
 
 def iteration() -> None:
@@ -131,7 +130,6 @@ def section_17_3() -> None:
     axs[1].set(xlabel="t (s)", title="step responses (3rd-order fits)")
     axs[1].legend(fontsize=7)
     fig.savefig(OUT / "ch09_autotune.png", dpi=120)
-    plt.close(fig)
 
 
 if __name__ == "__main__":
