@@ -155,7 +155,12 @@ def test_impulse_response_of_implicit_tf() -> None:
     r = foc.impulse_response(binomial_factor(1.0, -0.5), t)
     ref = np.exp(-t[1:]) / np.sqrt(math.pi * t[1:])  # t^-1/2 e^-t / Gamma(1/2)
     np.testing.assert_allclose(r.outputs[1:], ref, rtol=0, atol=2e-12)  # ~1e-12 of the scale 1.6
-    assert math.isnan(float(r.outputs[0]))
+    assert float(r.outputs[0]) == math.inf  # t^-1/2 at t = 0 (relative order 1/2)
+    # initial-value limits lim s G(s): 0 for relative order > 1, finite for 1
+    assert float(foc.impulse_response(binomial_factor(1.0, -1.5), t).outputs[0]) == 0.0
+    G1 = ImplicitTF(lambda s: 2.0 / (s + 3.0), "first order")
+    r1 = foc.impulse_response(G1, t)
+    np.testing.assert_allclose(r1.outputs, 2.0 * np.exp(-3.0 * t), rtol=0, atol=1e-12)
 
 
 def test_step_response_of_factor_tf_matches_implicit_tf() -> None:

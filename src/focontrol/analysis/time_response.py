@@ -871,8 +871,8 @@ def impulse_response(
     difference quotient of the step response (first order). Cost as
     :func:`step_response`. Implicit models: Talbot inversion of G(s) with
     the accuracy stated in :func:`step_response`; the sample at t = 0 is
-    NaN (not computed: the impulse response of an FO model is usually
-    singular there).
+    the initial-value limit lim s G(s): 0 for relative order > 1, finite
+    for relative order 1 and +-inf below (singular there).
 
     References
     ----------

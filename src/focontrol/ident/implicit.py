@@ -368,7 +368,7 @@ class ImplicitTF:
             def F(s: ComplexArray) -> ComplexArray:
                 return np.asarray(f(s), dtype=complex)
 
-            at0 = math.nan
+            at0 = self._impulse_at_zero()
         pos = tt > 0
         y = np.empty_like(tt)
         with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
@@ -388,6 +388,35 @@ class ImplicitTF:
                 stacklevel=3,
             )
         return tt, y
+
+    def _impulse_at_zero(self) -> float:
+        """h(0+) = lim s G(s), s -> +inf (initial value theorem), read off large real s.
+
+        The power p of s G(s) ~ c s^p is measured between s = 1e12 and 1e14:
+        p < -0.02 (relative order > 1) gives 0, p > 0.02 (relative order
+        < 1) gives +-inf (the impulse response is singular at t = 0), and
+        otherwise the limit is the value at s = 1e14. Relative orders within
+        0.02 of 1 cannot be told from 1 this way.
+        """
+        vals = []
+        for big in (1e12, 1e14):
+            v = complex(self(big)).real * big
+            if math.isnan(v):
+                return math.nan
+            if math.isinf(v):
+                return v
+            vals.append(v)
+        lo, hi = abs(vals[0]), abs(vals[1])
+        if hi == 0.0:
+            return 0.0
+        if lo == 0.0:
+            return math.copysign(math.inf, vals[1])
+        power = math.log10(hi / lo) / 2.0
+        if power < -0.02:
+            return 0.0
+        if power > 0.02:
+            return math.copysign(math.inf, vals[1])
+        return vals[1]
 
     def step_response(self, t: ArrayLike, *, nodes: int | None = None) -> Any:
         """Step response by numerical Laplace inversion of G(s)/s.
@@ -437,8 +466,10 @@ class ImplicitTF:
         Parameters
         ----------
         t : array_like
-            Increasing times > 0 (a value at t = 0 is NaN: the impulse
-            response of an FO model is usually singular there).
+            Increasing times >= 0. The value at t = 0 is the initial-value
+            limit lim s G(s) as s -> +inf: 0 for relative order > 1, finite
+            for relative order 1 and +-inf below (the impulse response of such
+            an FO model is singular there).
         nodes : int, optional
             Talbot nodes M, 8..40 (default 20).
 
