@@ -116,9 +116,9 @@ def robustness_histograms(table: Any, *, bins: int = 30) -> Any:
 
     cols = (("overshoot", "overshoot (%)"), ("settling_time", "settling time (s)"),
             ("pm", "phase margin (deg)"))  # fmt: skip
-    missing = [c for c, _ in (*cols, ("stable", "")) if c not in table.columns]
-    if missing:
-        raise ValueError(f"table must come from fopid_robustness_study; it lacks {missing}")
+    from ..sweep._table import require_study_table
+
+    require_study_table(table, [c for c, _ in cols] + ["stable"], "fopid_robustness_study")
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.5))
     ok = table["stable"].fillna(False).astype(bool)
     for ax, (c, label) in zip(axes, cols, strict=True):

@@ -237,6 +237,9 @@ def pidk_ratio_table(table: Any, *, index: str = "k", columns: str = "memory") -
             raise ValueError(f"{name} must be one of {', '.join(map(repr, PIDK_AXES))}; got {v!r}")
     if index == columns:
         raise ValueError(f"index and columns must differ, got {index!r} twice")
+    from ._table import require_study_table
+
+    require_study_table(table, (*PIDK_AXES, "rms_ratio"), "paper_pidk_study")
     frac = table[table["k"] < 1.0]
     return frac.pivot_table(values="rms_ratio", index=index, columns=columns, aggfunc="median",
                             dropna=False)  # fmt: skip

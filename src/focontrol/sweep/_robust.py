@@ -206,12 +206,10 @@ def robustness_summary(table: Any) -> Any:
     ----------
     Book §10, §15 (robustness over uncertain plants).
     """
-    from ._table import require_pandas
+    from ._table import require_pandas, require_study_table
 
     pd = require_pandas()
-    missing = [c for c in (*_OUTPUTS, "stable") if c not in table.columns]
-    if missing:
-        raise ValueError(f"table must come from fopid_robustness_study; it lacks {missing}")
+    require_study_table(table, (*_OUTPUTS, "stable"), "fopid_robustness_study")
     ok = table["stable"].fillna(False).astype(bool)
     rows = {}
     for c in ("overshoot", "settling_time", "pm", "gm"):

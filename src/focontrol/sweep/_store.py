@@ -175,7 +175,7 @@ def load(store: str | os.PathLike[str]) -> Any:
     Raises
     ------
     ValueError
-        If the path is a file.
+        If the path is a file or does not exist.
     ImportError
         If pandas or pyarrow (extra ``[dist]``) is missing.
 
@@ -186,5 +186,7 @@ def load(store: str | os.PathLike[str]) -> Any:
     from ._table import require_pandas, rows_frame
 
     require_pandas()
+    if not os.path.exists(store):
+        raise ValueError(f"store {os.fspath(store)!r} does not exist (no sweep has written it)")
     rows = list(Store(store).load().values())
     return rows_frame(rows, None)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-__all__ = ["require_pandas", "rows_frame"]
+__all__ = ["require_pandas", "require_study_table", "rows_frame"]
 
 _TAIL = ("seed", "wall_time", "error")
 
@@ -19,6 +19,23 @@ def require_pandas() -> Any:
             "focontrol.sweep returns pandas DataFrames: pip install 'focontrol[dist]'"
         ) from exc
     return pd
+
+
+def require_study_table(table: Any, columns: Sequence[str], study: str) -> None:
+    """Check that ``table`` is a DataFrame with the given columns of ``study``.
+
+    Raises a TypeError for anything but a pandas DataFrame and a ValueError
+    naming the missing columns, so the figure and summary functions never
+    fail deep inside pandas.
+    """
+    pd = require_pandas()
+    if not isinstance(table, pd.DataFrame):
+        raise TypeError(
+            f"table must be the pandas DataFrame returned by {study}, got {type(table).__name__}"
+        )
+    missing = [c for c in columns if c not in table.columns]
+    if missing:
+        raise ValueError(f"table must come from {study}; it lacks {missing}")
 
 
 def rows_frame(rows: Sequence[dict[str, Any]], names: Sequence[str] | None) -> Any:
