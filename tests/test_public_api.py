@@ -91,11 +91,15 @@ def test_class_docstring(name: str, cls: type) -> None:
     assert doc["Parameters"] or doc["Attributes"], f"{name} documents no parameters/attributes"
 
 
-def test_import_special_is_light() -> None:
+def test_import_is_light() -> None:
+    """``import focontrol`` loads neither python-control, matplotlib nor scipy.signal
+    (scipy.signal alone, with the scipy.stats it pulls in, made the import take 1.85 s
+    instead of 0.5 s, and every ``focontrol --version`` paid it)."""
     code = (
-        "import sys, focontrol.special, focontrol.calculus;"
-        "bad=[m for m in ('control','matplotlib') if m in sys.modules];"
+        "import sys, focontrol, focontrol.special, focontrol.calculus;"
+        "bad=[m for m in ('control','matplotlib','scipy.signal','scipy.stats')"
+        " if m in sys.modules];"
         "print(','.join(bad))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "", f"importing special/calculus loaded {out.stdout.strip()}"
+    assert out.stdout.strip() == "", f"importing focontrol loaded {out.stdout.strip()}"

@@ -23,7 +23,6 @@ import warnings
 from typing import Any
 
 import numpy as np
-import scipy.signal as ssig
 
 from .._errors import AccuracyWarning, NumericalError
 from .._typing import ComplexArray, FloatArray
@@ -627,6 +626,7 @@ class DiscreteFilter:
         ----------
         Book §12.2; scipy.signal.zpk2sos.
         """
+        import scipy.signal as ssig
         if self._sos is not None:
             return self._sos.copy()
         z = self.zeros()
@@ -696,6 +696,7 @@ class DiscreteFilter:
         ----------
         Book §12.2.1 (FIR filters), §12.2.3 (IIR filters).
         """
+        import scipy.signal as ssig
         xx = as_float_array("x", x, ndim=None)
         if xx.ndim == 0:
             xx = xx.reshape(1)
@@ -725,6 +726,7 @@ class DiscreteFilter:
         ----------
         Book §12.2; scipy.signal.sosfilt.
         """
+        import scipy.signal as ssig
         xx = as_float_array("x", x, ndim=None)
         out: FloatArray = ssig.sosfilt(self.sos(), xx, axis=-1)
         return out
@@ -835,6 +837,7 @@ class FilterStream:
         ----------
         scipy.signal.lfilter_zi (steady state of transposed direct form II).
         """
+        import scipy.signal as ssig
         v = float(x0)
         if self._fir:
             self._buf[:] = v

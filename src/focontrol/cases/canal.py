@@ -29,7 +29,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import scipy.signal as ssig
 
 from .._typing import FloatArray
 from .._validation import check_int, check_real
@@ -260,6 +259,8 @@ def simulate_canal_loop(
     ----------
     Book §16.4.3, eqs. (16.16)-(16.18), Table 16.1; docs/errata.md E14.26.
     """
+    import scipy.signal as ssig
+
     from ..special import gl_weights
 
     if not isinstance(plant, FOTF):

@@ -29,7 +29,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.optimize as sopt
-import scipy.signal as ssig
 
 from .._typing import FloatArray
 from .._validation import check_int, check_real
@@ -397,6 +396,7 @@ def _spillover_stable(arm: FlexibleArm, re: FOTF, ratio: float, mn: float) -> bo
 
 
 def _sos_response(sos: FloatArray, w: FloatArray, T: float) -> FloatArray:
+    import scipy.signal as ssig
     _, h = ssig.sosfreqz(sos, worN=w * T)
     return np.asarray(h)
 
@@ -434,6 +434,8 @@ def flexible_arm_study() -> FlexibleArmStudy:
     Book §15.5-§15.6, eqs. (15.18)-(15.38), Table 15.1; docs/errata.md
     E14.13, E14.14, E14.16, E14.19, E14.20.
     """
+    import scipy.signal as ssig
+
     from ..analysis import step_response
     from ..approx import fit_frequency
     from ..design import fopid

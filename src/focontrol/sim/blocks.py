@@ -32,7 +32,6 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
-import scipy.signal as ssig
 
 from .._errors import NumericalError
 from .._typing import FloatArray
@@ -190,6 +189,7 @@ def fo_block(
     >>> blk.nstates
     100
     """
+    import scipy.signal as ssig
     if N is not None:
         check_int("N", N, ge=1)
     filt = _filter_of(op, None if dt is None else _dt("dt", dt), method, memory, N)

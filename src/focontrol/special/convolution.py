@@ -14,7 +14,6 @@ from typing import Any
 import numpy as np
 import scipy.fft as sfft
 import scipy.linalg as sla
-import scipy.signal as ssig
 
 from .._errors import NumericalError
 from .._validation import check_int
@@ -315,6 +314,7 @@ def _toeplitz_dc(c: Any, b: Any) -> Any:
 
 def _filter_solve(c: Any, b: Any) -> Any:
     """Forward substitution (an all-pole IIR filter, scipy.signal.lfilter) of T x_r = b_r."""
+    import scipy.signal as ssig
     n = b.shape[-1]
     cc = np.zeros(n, dtype=b.dtype)
     m = min(n, c.shape[0])

@@ -27,7 +27,6 @@ from typing import ClassVar
 
 import numpy as np
 import scipy.linalg as sla
-import scipy.signal as ssig
 
 from ..._errors import NumericalError
 from ..._typing import FloatArray
@@ -78,6 +77,7 @@ def stmcb(
     y: FloatArray, u: FloatArray, nb: int, na: int, niter: int, a0: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
     """Steiglitz–McBride iteration for b/a with y = (b/a) u (as MATLAB ``stmcb``)."""
+    import scipy.signal as ssig
     a = a0.copy()
     b = np.zeros(nb + 1)
     for _ in range(niter):

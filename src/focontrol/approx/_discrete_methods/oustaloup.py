@@ -22,7 +22,6 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-import scipy.signal as ssig
 
 from ..._errors import AccuracyWarning
 from ..._validation import check_int, check_real
@@ -160,6 +159,7 @@ class OustaloupTustin(_OustaloupBase):
         return [k, -k], [1.0, 1.0]
 
     def _discretize(self, alpha: float, dt: float) -> DiscreteFilter:
+        import scipy.signal as ssig
         wb, wh = self.edges(dt)
         zc, pc, kc = _oustaloup_zpk(alpha, wb, wh, self.N)
         if self.prewarp is None:
