@@ -87,6 +87,10 @@ def test_algebra_matches_elementwise_siso() -> None:
     k = foc.fotf("1/(s^0.5+2)")
     np.testing.assert_allclose((G * k)(S), Gs * k(S)[:, None, None], rtol=1e-12)
     np.testing.assert_allclose(mimo_series(G, H)(S), Hs @ Gs, rtol=1e-12)
+    # a SISO stage acts on every channel; two MIMO stages must chain
+    np.testing.assert_allclose(mimo_series(G, k)(S), Gs * k(S)[:, None, None], rtol=1e-12)
+    with pytest.raises(ValueError, match="cannot multiply"):
+        mimo_series(G, append(G, k))
     np.testing.assert_allclose(mimo_parallel(G, H)(S), Gs + Hs, rtol=1e-12)
     ap = append(G, k)
     assert ap.shape == (3, 3)

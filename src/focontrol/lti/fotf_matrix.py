@@ -1036,7 +1036,9 @@ def mimo_series(*systems: FOTFMatrix) -> FOTFMatrix:
     Parameters
     ----------
     *systems : FOTFMatrix or entry-like
-        G1, G2, ...; the result is ... G2 G1.
+        G1, G2, ...; the result is ... G2 G1. A SISO (1 x 1) system in the
+        chain acts on every channel, as a scalar gain would (the rule of
+        ``*``, as in python-control 0.10).
 
     Returns
     -------
@@ -1046,7 +1048,7 @@ def mimo_series(*systems: FOTFMatrix) -> FOTFMatrix:
     Raises
     ------
     ValueError
-        If no system is given or the sizes do not chain.
+        If no system is given or the sizes of two MIMO neighbours do not chain.
 
     References
     ----------
