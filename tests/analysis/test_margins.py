@@ -191,3 +191,103 @@ def test_stability_margins_delayed_loop_returnall_window() -> None:
     assert wpc[-1] > 0.99 * 1000 / 1.08 - 2 * math.pi / 1.08
     assert np.argmin(np.abs(np.log(gm))) == 0 and np.argmin(sm) == 0
     assert wms.size == wpc.size
+
+
+# |L0| of this loop rises to its maximum near 2e8 rad/s, 6e6 delay periods out
+SLOW_PEAK = "0.0805s^0.73/(0.2422s^0.8 + 62.01s^0.44 + 1.965s^0.39)*exp(-0.192s)"
+
+
+def _mp_slow_peak(w: mpmath.mpf, delay: bool = True) -> mpmath.mpc:
+    s = mpmath.mpc(0, w)
+    c = [mpmath.mpf(x) for x in ("0.0805", "0.2422", "62.01", "1.965", "0.192")]
+    a = [mpmath.mpf(x) for x in ("0.73", "0.8", "0.44", "0.39")]
+    h = c[0] * s ** a[0] / (c[1] * s ** a[1] + c[2] * s ** a[2] + c[3] * s ** a[3])
+    return h * mpmath.exp(-c[4] * s) if delay else h
+
+
+def test_stability_margins_crossover_next_to_a_far_gain_peak() -> None:
+    """The selected crossover of a loop whose |L0| peaks 6e6 delay periods out.
+
+    Reference at 30 digits, independent of the library: the maximum of
+    |L0(j w)| (root of d log|L0|/d log w from a log-grid maximum) and
+    every -180 deg crossing within 8 periods either side of it (roots of
+    Im L); the gain margin is 1/max|L| over them, the stability margin
+    1 - max|L0|. The dense search used to reach only a sampled subset of the
+    6e6 crossovers (it picked one 9778 periods away, gm 2.7e-8 too large).
+    """
+    L = foc.fotf(SLOW_PEAK)
+    gm, pm, sm, wpc, wgc, wms = foc.stability_margins(L)
+    assert pm == math.inf and math.isnan(wgc)  # |L| < 0.071 everywhere
+    T = 0.192
+    period = 2 * math.pi / T
+    with mpmath.workdps(30):
+        grid = np.logspace(6, 10, 401)
+        w0 = grid[int(np.argmax([abs(_mp_slow_peak(mpmath.mpf(x), False)) for x in grid]))]
+        dlog = mpmath.diff  # d log|L0| / d log w
+        lw = mpmath.findroot(
+            lambda t: dlog(lambda u: mpmath.log(abs(_mp_slow_peak(mpmath.e**u, False))), t),
+            mpmath.log(w0),
+        )
+        wp, rmax = mpmath.e**lw, abs(_mp_slow_peak(mpmath.e**lw, False))
+        first = wp + (mpmath.arg(_mp_slow_peak(wp)) + mpmath.pi) / T
+        cross = []
+        for m in range(-8, 8):
+            x = mpmath.findroot(lambda v: mpmath.im(_mp_slow_peak(v)), first + m * period)
+            assert mpmath.re(_mp_slow_peak(x)) < 0
+            cross.append((abs(_mp_slow_peak(x)), x))
+        best = max(cross)[0]
+        assert gm == pytest.approx(float(1 / best), rel=1e-13)
+        assert gm == pytest.approx(float(1 / rmax), rel=1e-13)
+        # wpc is a true -180 deg crossing next to the peak
+        h = _mp_slow_peak(mpmath.mpf(wpc))
+        assert mpmath.re(h) < 0 and abs(mpmath.im(h) / h) < 1e-6
+        assert abs(wpc - float(wp)) < period
+        assert min(abs(wpc - float(x)) for _, x in cross) < 1e-12 * wpc
+        assert sm == pytest.approx(float(1 - rmax), rel=1e-13)
+        assert sm == pytest.approx(float(abs(1 + _mp_slow_peak(mpmath.mpf(wms)))), rel=1e-13)
+        assert abs(wms - float(wp)) < 4 * period
+
+
+def test_stability_margins_returnall_far_crossovers_are_crossovers() -> None:
+    """returnall: every crossover up to 1000/T, then the selectable ones beyond.
+
+    Each listed wpc has phase -180 deg (the dense search listed phase-0
+    points far out as well), each wms is a local minimum of |1 + L|.
+    """
+    L = foc.fotf(SLOW_PEAK)
+    _, _, _, wpc, _, wms = foc.stability_margins(L, returnall=True)
+    h = L(1j * wpc)
+    np.testing.assert_allclose(np.abs(np.angle(h)), math.pi, rtol=1e-6)
+    assert np.all(np.diff(wpc) > 0.9 * 2 * math.pi / 0.192)
+    dense = wpc[wpc <= 1000 / 0.192]
+    np.testing.assert_allclose(np.diff(dense), 2 * math.pi / 0.192, rtol=3e-2)
+    assert wpc.size < dense.size + 40
+    dw = 1e-6 * (2 * math.pi / 0.192)
+    lo, mid, hi = (np.abs(1 + L(1j * (wms + d))) for d in (-dw, 0.0, dw))
+    assert np.all(mid <= lo) and np.all(mid <= hi)
+
+
+def test_stability_margins_selects_a_far_crossover_near_gain_crossing() -> None:
+    """A crossover beyond 1000/T next to the gain crossover (|L| = 1 at 8917 rad/s).
+
+    Reference: all -180 deg crossings on [1000/T, 4 wgc] from sign changes of
+    Im L on a grid of 32 points per delay period; the 8 with |L| closest to 1
+    on the grid are refined by brentq.
+    """
+    from scipy.optimize import brentq
+
+    L = foc.fotf("(30.57s^0.51)/(0.01726s^1.32 + 0.3552s^0.79)*exp(-0.225s)")
+    gm, _, _, wpc, wgc, _ = foc.stability_margins(L)
+    T = 0.225
+    w = np.arange(1000 / T, 4 * wgc, 2 * math.pi / T / 32)
+    h = L(1j * w)
+    idx = np.flatnonzero((np.sign(h.imag[:-1]) != np.sign(h.imag[1:])) & (h.real[:-1] < 0))
+    idx = idx[np.argsort(np.abs(np.log(np.abs(h[idx]))))[:8]]
+    roots = np.array(
+        [brentq(lambda x: float(L(1j * x).imag), w[i], w[i + 1], xtol=1e-13) for i in idx]
+    )
+    lg = np.abs(np.log(np.abs(L(1j * roots))))
+    k = int(np.argmin(lg))
+    assert wpc == pytest.approx(roots[k], rel=1e-13)
+    assert gm == pytest.approx(1 / abs(L(1j * roots[k])), rel=1e-12)
+    assert wpc > 1000 / T and abs(gm - 1) < 1e-4

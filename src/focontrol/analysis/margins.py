@@ -26,6 +26,7 @@ from .._validation import check_real
 from ..lti._causality import advanced_loop_reason, noncausal_reason
 from ..lti.fotf import FOTF
 from ..lti.fpoly import ORDER_TOL
+from ._delay_periods import period_crossings, slow_cells
 from .frequency import (
     _analysis_grid,
     _analysis_range,
@@ -50,6 +51,27 @@ def _derivative_fn(g: FOTF) -> Any:
         return np.asarray(out, dtype=complex)
 
     return dG
+
+
+def _phase_fn(g: FOTF) -> Any:
+    """w -> -Im G(j w)/|G(j w)|: zero at the phase crossovers (and at phase 0)."""
+
+    def f_phase(x: FloatArray) -> FloatArray:
+        h = np.asarray(g(1j * x), dtype=complex)
+        return np.asarray(-h.imag / np.abs(h), dtype=float)
+
+    return f_phase
+
+
+def _stab_fn(g: FOTF) -> Any:
+    """w -> Re(conj(1 + G) d G(j w)/dw) = d|1 + G(j w)|^2/dw / 2."""
+    dG = _derivative_fn(g)
+
+    def f_stab(x: FloatArray) -> FloatArray:
+        h = np.asarray(g(1j * x), dtype=complex)
+        return np.asarray(np.real(np.conj(1.0 + h) * 1j * dG(1j * x)), dtype=float)
+
+    return f_stab
 
 
 def _crossings(g: FOTF, epsw: float) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -78,10 +100,6 @@ def _crossings_on(
     g: FOTF, lo: float, hi: float, gain: bool = True
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Phase crossovers, gain crossovers (if ``gain``) and |1+L| minima on [lo, hi]."""
-
-    def G(w: FloatArray) -> ComplexArray:
-        return np.asarray(g(1j * w), dtype=complex)
-
     w, H = _sampled(g, lo, hi)
     empty = np.zeros(0)
     if w.size < 2:
@@ -93,24 +111,13 @@ def _crossings_on(
     ur = np.round(u)
     u = np.where(np.abs(u - ur) <= 1e-12, ur, u)
     idx = np.flatnonzero(np.floor(u[1:]) != np.floor(u[:-1]))
-
-    def f_phase(x: FloatArray) -> FloatArray:
-        h = G(x)
-        return np.asarray(-h.imag / np.abs(h), dtype=float)
-
-    w180 = _solve_brackets(f_phase, w, idx)
+    w180 = _solve_brackets(_phase_fn(g), w, idx)
 
     # gain crossovers: log|L| = 0
     wc = _gain_crossings(g, w, H) if gain else empty
 
     # stability margin: local minima of |1 + L|, i.e. d|1+L|^2/dw from - to +
-    dG = _derivative_fn(g)
-
-    def f_stab(x: FloatArray) -> FloatArray:
-        s = 1j * x
-        h = G(x)
-        return np.asarray(np.real(np.conj(1.0 + h) * 1j * dG(s)), dtype=float)
-
+    f_stab = _stab_fn(g)
     fs = f_stab(w)
     fs = np.where(np.isfinite(fs), fs, 0.0)
     sidx = np.flatnonzero((fs[:-1] < 0) & (fs[1:] >= 0))
@@ -130,6 +137,10 @@ def _gain_crossings(g: FOTF, w: FloatArray, H: ComplexArray) -> FloatArray:
 #: Largest w_end * T reached by growing the window (x4 per pass); beyond,
 #: the next pass searches up to the full ``hi`` directly.
 _MAX_GROWTH = 64_000.0
+
+#: Largest w T where a delay period is resolved by the floating-point
+#: frequencies (the ulp of w T is then 2e-3 rad) for the per-period tail.
+_RESOLVED_WT = 1e13
 
 #: Safety factor on the sampled sup of |R(j w)| (the samples resolve the
 #: phase to pi/4 and the log-gain to 1 between neighbours).
@@ -170,7 +181,10 @@ def _crossings_io_delay(
     (sampled sup of |R| times a safety factor, and a rigorous asymptotic
     bound beyond R's range) proves that no later crossing can be selected:
     E < 1 (no later gain crossover), the best |log gm| found is below
-    -log E, and the smallest |1+L| minimum found is below 1 - E.
+    -log E, and the smallest |1+L| minimum found is below 1 - E. Where R
+    provably varies slowly over a delay period on [w_end, w_cut] (w_cut:
+    where E falls below the needed value), the crossings there that can be
+    selected are predicted period by period (:func:`_slow_tail`) instead.
     """
     r = FOTF._make(g.num, g.den, 0.0, simplify=False)
     lo_r, hi_r = _analysis_range(r)
@@ -186,6 +200,7 @@ def _crossings_io_delay(
         return max(float(sup[i]) if i < sup.size else 0.0, beyond)
 
     T = g.delay
+    slow: Any = None
     w_end = min(hi, max(1000.0 / T, 10.0 * lo))
     while True:
         w180, _, wstab = _crossings_on(g, lo, w_end, gain=False)
@@ -203,12 +218,59 @@ def _crossings_io_delay(
             target = 0.0
         if envelope(w_end) < target:
             break
+        # beyond w_cut the envelope is below the target
+        i = int(np.searchsorted(-sup, -target, side="right")) if beyond < target else sup.size
+        w_cut = min(hi, float(wr[i])) if i < wr.size else hi
+        # where L0 = R is slow over a delay period, the crossovers in
+        # (w_end, w_cut] that can be selected are predicted, not searched
+        if slow is None:
+            slow = slow_cells(r, wr, T)
+        tail = _slow_tail(g, r, wr, slow, wc, w_end, w_cut)
+        if tail is not None:
+            w180 = np.r_[w180, _above(tail[0], epsw, True)]
+            wstab = np.r_[wstab, _above(tail[1], epsw)]
+            break
         # next window: where the envelope drops below the target (x4 at
         # least); past 64000/T, search the whole range at once
-        i = int(np.searchsorted(-sup, -target, side="right")) if beyond < target else sup.size
-        w_next = max(4.0 * w_end, float(wr[i]) if i < wr.size else hi)
+        w_next = max(4.0 * w_end, w_cut)
         w_end = min(hi, w_next) if w_next * T <= _MAX_GROWTH else hi
     return w180, _above(wc, epsw), wstab
+
+
+def _slow_tail(
+    g: FOTF, r: FOTF, wr: FloatArray, slow: Any, wc: FloatArray, w_a: float, w_b: float
+) -> tuple[FloatArray, FloatArray] | None:
+    """Selectable phase crossovers and |1+L| minima of g = r exp(-T s) in (w_a, w_b].
+
+    None unless every cell of the delay-free samples ``wr`` meeting
+    [w_a, w_b] is slow (``slow``, from :func:`slow_cells`); otherwise the
+    crossovers next to w_a, w_b, the gain crossovers ``wc`` and the local
+    extrema of |r(j w)| in between (sign changes of d log|r|/dw on ``wr``,
+    refined) come from :func:`period_crossings`.
+    """
+    i0 = max(int(np.searchsorted(wr, w_a, side="right")) - 1, 0)
+    i1 = int(np.searchsorted(wr, w_b, side="left"))
+    if w_b <= w_a:
+        return np.zeros(0), np.zeros(0)
+    if (
+        w_b * g.delay > _RESOLVED_WT
+        or wr.size < 2
+        or wr[0] > w_a
+        or i1 >= wr.size
+        or not np.all(slow[i0:i1])
+    ):
+        return None
+    dR = _derivative_fn(r)
+
+    def f_dlog(x: FloatArray) -> FloatArray:
+        s = 1j * x
+        with np.errstate(all="ignore"):
+            return np.asarray(np.real(1j * dR(s) / np.asarray(r(s), dtype=complex)), dtype=float)
+
+    ws = wr[i0 : i1 + 1]
+    ext = _solve_brackets(f_dlog, ws, _sign_changes(f_dlog(ws)))
+    pts = np.r_[w_a, w_b, wc[(wc > w_a) & (wc < w_b)], ext[(ext > w_a) & (ext < w_b)]]
+    return period_crossings(g, pts, w_a, w_b, _phase_fn(g), _stab_fn(g))
 
 
 def _solve_brackets(f: Any, w: FloatArray, idx: Any) -> FloatArray:
@@ -283,12 +345,21 @@ def stability_margins(sys: Any, returnall: bool = False, epsw: float = 0.0) -> t
     max(1000/T, 100 w_break)) until a bound on |L| beyond w_end (the
     sampled sup of |L|, doubled, and the rigorous asymptotic
     bound sum|b_i| w^(b_i-A) / (|a_A| - sum|a_j| w^(a_j-A)) beyond the
-    sampled range) proves that no later one can be selected; the gain
+    sampled range) proves that no later one can be selected. Where
+    L0 = L exp(T s) provably varies slowly over a delay period beyond w_end
+    (a rigorous bound kappa on |d log L0(j w)/dw| with
+    kappa (1 + |L0|) <= 0.05 T), there is one phase crossover per period
+    and |L| there is |L0|, so only those next to w_end, to the local
+    extrema and unit crossings of |L0| and to the end of the bounded range
+    can be selected: they are predicted from arg L, bracketed a quarter
+    period either side and refined (3 on each side of each such frequency;
+    the ``returnall`` lists hold only these beyond w_end). The gain
     crossovers, which do not depend on T, are searched over the whole range.
     Loops with delays inside num/den are searched up to max(1000/T,
     100 w_break). Every crossover is refined to ~1e-15 relative by a
     bracketed solver. Cost O(n_terms N) with N ~ 100 points per decade plus
-    pi/(4T)-spaced points up to w_end (about 1300 for w_end = 1000/T).
+    pi/(4T)-spaced points up to w_end (about 1300 for w_end = 1000/T), plus
+    O(n_terms) per point of the delay-free grid for the slow tail.
 
     References
     ----------
