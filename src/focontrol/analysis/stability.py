@@ -41,6 +41,7 @@ import numpy as np
 from .._errors import NumericalError
 from .._typing import ComplexArray, FloatArray
 from .._validation import check_int, check_option, check_real
+from ..lti._coerce import is_implicit_model
 from ..lti.commensurate import MAX_LAMBDA_DEGREE, commensurate_base, principal_sheet_roots
 from ..lti.foss import FOSS
 from ..lti.fotf import FOTF
@@ -68,10 +69,13 @@ class StabilityReport:
         (s = 0 from a factor s**a, or a pair on the imaginary axis); then
         ``stable`` is False.
     method : str
-        ``"matignon"`` or ``"argument-principle"``; ``"not-defined"`` for a
-        non-causal model (a net factor exp(+T s)), whose stability is not
-        defined: then ``stable`` and ``marginal`` are False, ``n_unstable``
-        is NaN and ``message`` gives the reason.
+        ``"matignon"``, ``"principal-sheet"`` or ``"argument-principle"``;
+        ``"factor-poles"`` (a FactorTF) or ``"nyquist"`` (an implicit closed
+        loop); ``"not-defined"`` for a non-causal model (a net factor
+        exp(+T s)), whose stability is not defined, and ``"not-decided"``
+        for an implicit model whose poles are unknown: then ``stable`` and
+        ``marginal`` are False, ``n_unstable`` is NaN and ``message`` gives
+        the reason.
     q : float or None
         Base order of lambda = s**q (Matignon), None otherwise.
     roots : numpy.ndarray of complex
@@ -544,11 +548,18 @@ def stability(
 
     Parameters
     ----------
-    sys : FOTF, FOSS, FOTFMatrix, control.TransferFunction or control.StateSpace
+    sys : FOTF, FOSS, FOTFMatrix, control.TransferFunction/StateSpace, FactorTF or ImplicitTF
         System whose poles (roots of the denominator, eigenvalues of A) are
         tested; for a closed loop pass the closed-loop model (e.g.
         ``foc.feedback(K * G)``). A transfer matrix is stable iff every
-        entry is (:meth:`FOTFMatrix.stability`).
+        entry is (:meth:`FOTFMatrix.stability`). A
+        :class:`focontrol.design.FactorTF` (the FO lead-lag and auto-tuned
+        controllers of Book §8.1, §9.1) is judged by its FOTF part and its
+        factors' branch points (method ``"factor-poles"``); a closed loop
+        built by :func:`focontrol.feedback` with such a path by the Nyquist
+        criterion on its loop (method ``"nyquist"``); any other
+        :class:`focontrol.ident.ImplicitTF` is reported ``"not-decided"``
+        (its poles are unknown; ``stable`` False, ``n_unstable`` NaN).
     method : {"auto", "matignon", "principal-sheet", "argument-principle"}, default "auto"
         "auto" uses Matignon's test on the companion matrix when the
         denominator is delay-free, commensurate and of integer orders or
@@ -627,6 +638,10 @@ def stability(
 
     if isinstance(sys, FOTFMatrix):
         return sys.stability()  # BIBO iff every entry is
+    if is_implicit_model(sys):
+        from ._implicit_stability import implicit_stability
+
+        return implicit_stability(sys)
     model = _coerce_model(sys)
     if isinstance(model, FOTF) and not model.is_causal():
         return _not_defined(model)

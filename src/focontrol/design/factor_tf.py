@@ -33,6 +33,13 @@ __all__ = ["FactorTF"]
 Factor = tuple[float, float, float, float, float]
 
 
+def _is_exact_factor(x: object) -> bool:
+    """A number or an FOTF: what a FactorTF absorbs exactly in products and quotients."""
+    if isinstance(x, FOTF):
+        return True
+    return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool)
+
+
 def _check_factor(f: Any) -> Factor:
     try:
         a, b, c, d, e = (float(v) for v in f)
@@ -84,9 +91,12 @@ class FactorTF:
     Notes
     -----
     Evaluation costs O(number of factors + terms of ``rest``) per
-    frequency and is exact to rounding. Multiplying by a number, an FOTF or
-    another FactorTF gives a FactorTF; other algebra is not provided (a sum
-    of such terms is not of this form). ``FactorTF.approximate`` is left to
+    frequency and is exact to rounding. Products and quotients with a
+    number, an FOTF or another FactorTF give a FactorTF; sums, differences,
+    closed loops (:meth:`feedback`, :func:`focontrol.feedback`) and products
+    with an :class:`focontrol.ident.ImplicitTF` are not of this form and give
+    an ImplicitTF (exact evaluation, time responses by numerical Laplace
+    inversion). ``FactorTF.approximate`` is left to
     the integer-order fitting of :mod:`focontrol.approx` on the frequency
     response.
 
@@ -241,6 +251,91 @@ class FactorTF:
         return NotImplemented
 
     __rmul__ = __mul__
+
+    def inverse(self) -> FactorTF:
+        """1/H: the gain inverted, every exponent negated, ``rest`` inverted.
+
+        Returns
+        -------
+        FactorTF
+            The exact inverse (the FOTF part through FOTF division).
+
+        References
+        ----------
+        Book §8.1, eq. (8.1).
+        """
+        rest = None if self.rest is None else FOTF(1.0) / self.rest
+        fs = tuple((a, b, c, d, -e) for a, b, c, d, e in self.factors)
+        return FactorTF(1.0 / self.gain, fs, rest)
+
+    def __truediv__(self, other: object) -> Any:
+        if isinstance(other, FactorTF):
+            return self * other.inverse()
+        if isinstance(other, FOTF):
+            return self * (FOTF(1.0) / other)
+        if isinstance(other, (int, float, np.integer, np.floating)) and not isinstance(other, bool):
+            return self * (1.0 / float(other))
+        return self._implicit()._binary(other, "/", False)
+
+    def __rtruediv__(self, other: object) -> Any:
+        return self.inverse() * other if _is_exact_factor(other) else NotImplemented
+
+    def __neg__(self) -> FactorTF:
+        return FactorTF(-self.gain, self.factors, self.rest)
+
+    def _implicit(self) -> Any:
+        """The same model as an :class:`focontrol.ident.ImplicitTF` (for sums and loops)."""
+        from ..ident import ImplicitTF
+
+        return ImplicitTF(self, ImplicitTF._text(self))
+
+    def __add__(self, other: object) -> Any:
+        return self._implicit() + other
+
+    def __radd__(self, other: object) -> Any:
+        return self._implicit().__radd__(other)
+
+    def __sub__(self, other: object) -> Any:
+        return self._implicit() - other
+
+    def __rsub__(self, other: object) -> Any:
+        return self._implicit().__rsub__(other)
+
+    def feedback(self, other: Any = 1, sign: int = -1) -> Any:
+        """Closed loop H / (1 - sign H K), evaluated exactly.
+
+        A sum of real powers of binomials is not of the product form, so
+        the closed loop is an :class:`focontrol.ident.ImplicitTF` (exact
+        evaluation, time responses by numerical Laplace inversion); it
+        remembers this loop, so :func:`focontrol.stability` decides it by
+        the Nyquist criterion.
+
+        Parameters
+        ----------
+        other : FactorTF, FOTF, ImplicitTF or float, default 1
+            Feedback path K.
+        sign : {-1, 1}, default -1
+            Feedback sign.
+
+        Returns
+        -------
+        ImplicitTF
+            The closed loop.
+
+        Raises
+        ------
+        TypeError
+            If ``other`` is not a model or a number.
+        ValueError
+            If ``sign`` is not -1 or 1.
+
+        References
+        ----------
+        Book §8.1 (FO lead-lag loops), §13.2 (``feedback``).
+        """
+        from ..ident import ImplicitTF
+
+        return ImplicitTF._closed_loop(self, other, sign)
 
     def __repr__(self) -> str:
         parts = [f"{self.gain:.6g}"]

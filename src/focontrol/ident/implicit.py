@@ -25,6 +25,7 @@ from .._errors import AccuracyWarning
 from .._typing import ArrayLike, ComplexArray, FloatArray
 from .._validation import as_float_array, check_int, check_real
 from ..lti import FOTF
+from ..lti._coerce import is_implicit_model
 from . import talbot
 from ._result import IdentResult
 
@@ -84,12 +85,13 @@ class ImplicitTF:
     1.0
     """
 
-    __slots__ = ("_func", "_name")
+    __slots__ = ("_func", "_loop", "_name")
 
     __array_ufunc__ = None
 
     _func: TransferFunc
     _name: str
+    _loop: Any
 
     def __init__(self, func: TransferFunc, name: str = "G(s)") -> None:
         if not callable(func):
@@ -98,6 +100,7 @@ class ImplicitTF:
             raise TypeError(f"name must be a str, got {type(name).__name__}")
         object.__setattr__(self, "_func", func)
         object.__setattr__(self, "_name", name)
+        object.__setattr__(self, "_loop", None)
 
     def __setattr__(self, name: str, value: Any) -> None:
         raise AttributeError("ImplicitTF is immutable")
@@ -127,8 +130,8 @@ class ImplicitTF:
     def _as_func(other: object) -> TransferFunc | None:
         if isinstance(other, ImplicitTF):
             return other._func
-        if isinstance(other, FOTF):
-            g = other
+        if isinstance(other, FOTF) or is_implicit_model(other):
+            g: Any = other
             return lambda s: np.asarray(g(s), dtype=complex)
         if isinstance(other, (int, float, np.integer, np.floating)) and not isinstance(other, bool):
             c = float(other)
@@ -136,8 +139,30 @@ class ImplicitTF:
         return None
 
     @staticmethod
+    def _text(other: object) -> str:
+        """The model's formula: an ImplicitTF's name, a FactorTF's product, an FOTF's repr."""
+        if isinstance(other, ImplicitTF):
+            return other._name
+        text = repr(other)
+        head = f"{type(other).__name__}("
+        return text[len(head) : -1] if text.startswith(head) and text.endswith(")") else text
+
+    @staticmethod
     def _label(other: object) -> str:
-        return other._name if isinstance(other, ImplicitTF) else f"({other!r})"
+        return other._name if isinstance(other, ImplicitTF) else f"({ImplicitTF._text(other)})"
+
+    @property
+    def loop(self) -> Any:
+        """The loop L whose 1 + L has the closed-loop poles as zeros, or None.
+
+        Set by :meth:`feedback` (and :func:`focontrol.feedback`) when the
+        forward and feedback paths are FOTFs, numbers or
+        :class:`focontrol.design.FactorTF` models: L = -sign G H is then a
+        FactorTF, and :func:`focontrol.stability` decides the closed loop by
+        the Nyquist criterion on it. None for every other model, whose
+        stability cannot be decided from its evaluation alone.
+        """
+        return self._loop
 
     def _binary(self, other: object, op: str, reflected: bool) -> ImplicitTF | Any:
         g = self._as_func(other)
@@ -208,14 +233,37 @@ class ImplicitTF:
         ----------
         Book §13.2 (``feedback``).
         """
-        h = self._as_func(other)
+        return ImplicitTF._closed_loop(self, other, sign)
+
+    @staticmethod
+    def _closed_loop(forward: Any, other: Any, sign: int) -> ImplicitTF:
+        """G / (1 - sign G H) for implicit, FactorTF, FOTF or numeric G and H.
+
+        The result remembers the loop -sign G H when it is a FactorTF (see
+        :attr:`loop`).
+        """
+        f = ImplicitTF._as_func(forward)
+        h = ImplicitTF._as_func(other)
+        if f is None:
+            raise TypeError(f"sys1 must be a model or a number, got {type(forward).__name__}")
         if h is None:
             raise TypeError(f"other must be a model or a number, got {type(other).__name__}")
-        if sign not in (-1, 1):
+        if isinstance(sign, bool) or sign not in (-1, 1):
             raise ValueError(f"sign must be -1 or 1, got {sign!r}")
-        f = self._func
         sg = float(sign)
-        return ImplicitTF(lambda s: f(s) / (1.0 - sg * f(s) * h(s)), f"feedback({self._name})")
+        fn, hn = f, h
+
+        def closed(s: ComplexArray) -> ComplexArray:
+            g = fn(s)
+            return g / (1.0 - sg * g * hn(s))
+
+        label = ImplicitTF._text(forward)
+        back = ImplicitTF._text(other)
+        if back not in ("1", "1.0") or sign == 1:
+            label += f", {back}" + (", sign=1" if sign == 1 else "")
+        out = ImplicitTF(closed, f"feedback({label})")
+        object.__setattr__(out, "_loop", _factor_loop_of(forward, other, sg))
+        return out
 
     # ------------------------------------------------------------- plotting
     def to_frd(self, omega: ArrayLike) -> Any:
@@ -500,6 +548,25 @@ class ImplicitTF:
 
         tt, y = self._invert(t, "impulse", nodes)
         return control.TimeResponseData(tt, y, inputs=np.zeros_like(tt), issiso=True)
+
+
+def _factor_loop_of(g: Any, h: Any, sign: float) -> Any:
+    """-sign G H as a FactorTF when G and H are FactorTFs, FOTFs or numbers, else None."""
+    from ..design.factor_tf import FactorTF
+
+    parts = []
+    for x in (g, h):
+        if isinstance(x, FactorTF):
+            parts.append(x)
+        elif isinstance(x, FOTF):
+            parts.append(FactorTF(1.0, (), x))
+        elif isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool):
+            if float(x) == 0.0:
+                return None
+            parts.append(FactorTF(float(x)))
+        else:
+            return None
+    return FactorTF(-sign) * parts[0] * parts[1]
 
 
 # ----------------------------------------------------------------- models

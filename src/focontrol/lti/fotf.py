@@ -917,20 +917,21 @@ class FOTF:
         return bool(is_stable(self))
 
     # --------------------------------------------------------- interconnect
-    def feedback(self, other: Any = 1, sign: int = -1) -> FOTF:
+    def feedback(self, other: Any = 1, sign: int = -1) -> Any:
         """Closed loop self/(1 - sign self other).
 
         Parameters
         ----------
-        other : FOTF or float, default 1
+        other : FOTF, float, FactorTF or ImplicitTF, default 1
             Feedback path.
         sign : {-1, 1}, default -1
             -1 for negative feedback.
 
         Returns
         -------
-        FOTF
-            See :func:`focontrol.lti.feedback`.
+        FOTF or ImplicitTF
+            See :func:`focontrol.lti.feedback` (an ImplicitTF when ``other``
+            is irrational).
 
         References
         ----------
@@ -940,18 +941,18 @@ class FOTF:
 
         return feedback(self, other, sign)
 
-    def series(self, *others: Any) -> FOTF:
+    def series(self, *others: Any) -> Any:
         """Series connection with further systems (Book eq. (13.45)).
 
         Parameters
         ----------
-        *others : FOTF or float
+        *others : FOTF, float, FactorTF or ImplicitTF
             Systems after ``self``.
 
         Returns
         -------
-        FOTF
-            The product.
+        FOTF, FactorTF or ImplicitTF
+            The product (of the most general kind among the factors).
 
         References
         ----------
@@ -961,18 +962,18 @@ class FOTF:
 
         return series(self, *others)
 
-    def parallel(self, *others: Any) -> FOTF:
+    def parallel(self, *others: Any) -> Any:
         """Parallel connection with further systems (Book eq. (13.46)).
 
         Parameters
         ----------
-        *others : FOTF or float
+        *others : FOTF, float, FactorTF or ImplicitTF
             Systems added to ``self``.
 
         Returns
         -------
-        FOTF
-            The sum.
+        FOTF or ImplicitTF
+            The sum (an ImplicitTF when a term is irrational).
 
         References
         ----------

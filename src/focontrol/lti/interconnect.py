@@ -18,13 +18,14 @@ from .fotf import FOTF
 __all__ = ["feedback", "parallel", "series"]
 
 
-def _as_fotf(name: str, x: Any) -> FOTF:
-    from ._coerce import as_fotf
+def _as_fotf(name: str, x: Any) -> Any:
+    """``x`` as an FOTF, or unchanged when it is an implicit (irrational) model."""
+    from ._coerce import as_fotf, is_implicit_model
 
-    return as_fotf(x, name)
+    return x if is_implicit_model(x) else as_fotf(x, name)
 
 
-def _fold(op: Callable[[FOTF, FOTF], FOTF], sys1: Any, sysn: tuple[Any, ...]) -> FOTF:
+def _fold(op: Callable[[Any, Any], Any], sys1: Any, sysn: tuple[Any, ...]) -> Any:
     """``op``-combine sys1, sys2, ... left to right, coercing each (named sys<i>)."""
     out = _as_fotf("sys1", sys1)
     for i, s in enumerate(sysn, start=2):
@@ -32,23 +33,28 @@ def _fold(op: Callable[[FOTF, FOTF], FOTF], sys1: Any, sysn: tuple[Any, ...]) ->
     return out
 
 
-def feedback(sys1: Any, sys2: Any = 1, sign: int = -1) -> FOTF:
+def feedback(sys1: Any, sys2: Any = 1, sign: int = -1) -> Any:
     """Closed loop of sys1 with sys2 in the feedback path.
 
     Parameters
     ----------
-    sys1 : FOTF, model string, float or python-control system
+    sys1 : FOTF, model string, float, python-control system, FactorTF or ImplicitTF
         Forward path G = N1/D1 exp(-T1 s).
-    sys2 : FOTF, model string, float or python-control system, default 1
+    sys2 : FOTF, model string, float, python-control system, FactorTF or ImplicitTF, default 1
         Feedback path H = N2/D2 exp(-T2 s).
     sign : {-1, 1}, default -1
         -1 for negative feedback (python-control's convention).
 
     Returns
     -------
-    FOTF
+    FOTF or ImplicitTF
         G/(1 - sign G H) = N1 D2 exp(-T1 s) /
-        (D1 D2 - sign N1 N2 exp(-(T1 + T2) s)).
+        (D1 D2 - sign N1 N2 exp(-(T1 + T2) s)). With an irrational path
+        (:class:`focontrol.design.FactorTF`, e.g. the FO lead-lag of
+        :func:`focontrol.follc`, or :class:`focontrol.ident.ImplicitTF`) the
+        closed loop is an ImplicitTF, evaluated exactly; when both paths are
+        FactorTFs, FOTFs or numbers it keeps the loop (``.loop``) so that
+        :func:`focontrol.stability` decides it by the Nyquist criterion.
 
     Raises
     ------
@@ -79,6 +85,10 @@ def feedback(sys1: Any, sys2: Any = 1, sign: int = -1) -> FOTF:
     h = _as_fotf("sys2", sys2)
     if isinstance(sign, bool) or sign not in (-1, 1):
         raise ValueError(f"sign must be -1 or 1, got {sign!r}")
+    if not (isinstance(g, FOTF) and isinstance(h, FOTF)):
+        from ..ident.implicit import ImplicitTF
+
+        return ImplicitTF._closed_loop(g, h, sign)
     num = (g.num * h.den).shift(delay=g.delay)
     den = g.den * h.den - (g.num * h.num).shift(delay=g.delay + h.delay).scale(float(sign))
     if den.is_zero():
@@ -86,20 +96,21 @@ def feedback(sys1: Any, sys2: Any = 1, sign: int = -1) -> FOTF:
     return FOTF._make(num, den, 0.0)
 
 
-def series(sys1: Any, *sysn: Any) -> FOTF:
+def series(sys1: Any, *sysn: Any) -> Any:
     """Series connection sys1 * sys2 * ... (Book eq. (13.45)).
 
     Parameters
     ----------
-    sys1 : FOTF, model string, float or python-control system
+    sys1 : FOTF, model string, float, python-control system, FactorTF or ImplicitTF
         First system.
-    *sysn : FOTF, model string, float or python-control system
+    *sysn : FOTF, model string, float, python-control system, FactorTF or ImplicitTF
         Further systems.
 
     Returns
     -------
-    FOTF
-        The product, simplified.
+    FOTF, FactorTF or ImplicitTF
+        The product, simplified (a FactorTF when one factor is, an
+        ImplicitTF when one is).
 
     Raises
     ------
@@ -117,21 +128,21 @@ def series(sys1: Any, *sysn: Any) -> FOTF:
     return _fold(operator.mul, sys1, sysn)
 
 
-def parallel(sys1: Any, *sysn: Any) -> FOTF:
+def parallel(sys1: Any, *sysn: Any) -> Any:
     """Parallel connection sys1 + sys2 + ... (Book eq. (13.46)).
 
     Parameters
     ----------
-    sys1 : FOTF, model string, float or python-control system
+    sys1 : FOTF, model string, float, python-control system, FactorTF or ImplicitTF
         First system.
-    *sysn : FOTF, model string, float or python-control system
+    *sysn : FOTF, model string, float, python-control system, FactorTF or ImplicitTF
         Further systems; the delays may differ (exact quasi-polynomial
         numerator), unlike MATLAB's ``plus``.
 
     Returns
     -------
-    FOTF
-        The sum, simplified.
+    FOTF or ImplicitTF
+        The sum, simplified (an ImplicitTF when a term is irrational).
 
     Raises
     ------

@@ -1,0 +1,128 @@
+"""Irrational models (FactorTF, ImplicitTF) through the public front doors.
+
+The FO lead-lag of ``follc`` and the auto-tuned controllers are FactorTFs;
+a user closes the loop with ``foc.feedback`` and asks for its stability and
+step response as for an FOTF. References: the same loops with integer
+exponents, which are FOTFs (exact algebra, Matignon's test, Mittag-Leffler
+responses), and Routh-Hurwitz for the unstable gains.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import focontrol as foc
+from focontrol.design import FactorTF
+from focontrol.ident import ImplicitTF, binomial_factor
+
+G = foc.fotf("1/(s*(s+1)*(s+2))")
+S = np.array([0.3j, 2.0 + 1.0j, 0.5 - 4.0j, 7.0j])
+# ((0.5 s + 1)/(0.05 s + 1))^1: the lead term of follc with alpha = 1, rational
+LEAD = FactorTF(1.0, ((0.5, 1.0, 0.05, 1.0, 1.0),))
+LEAD_FOTF = foc.fotf("(0.5s+1)/(0.05s+1)")
+
+
+def test_factor_tf_algebra_is_exact() -> None:
+    C = foc.follc(2.0, 0.5, 0.1, 0.8)
+    I = binomial_factor(1.0, -0.5)
+    cs, gs, is_ = C(S), G(S), I(S)
+    cases = {
+        "C*G": (C * G, cs * gs, FactorTF),
+        "G/C": (G / C, gs / cs, FactorTF),
+        "C/G": (C / G, cs / gs, FactorTF),
+        "C/C": (C / C, np.ones_like(cs), FactorTF),
+        "2/C": (2 / C, 2 / cs, FactorTF),
+        "-C": (-C, -cs, FactorTF),
+        "C+G": (C + G, cs + gs, ImplicitTF),
+        "G-C": (G - C, gs - cs, ImplicitTF),
+        "1-C": (1 - C, 1 - cs, ImplicitTF),
+        "C*I": (C * I, cs * is_, ImplicitTF),
+        "I/C": (I / C, is_ / cs, ImplicitTF),
+        "series": (foc.series(C, G), cs * gs, FactorTF),
+        "parallel": (foc.parallel(C, G, 1.0), cs + gs + 1, ImplicitTF),
+    }
+    for name, (model, ref, kind) in cases.items():
+        assert isinstance(model, kind), name
+        np.testing.assert_allclose(model(S), ref, rtol=1e-14, err_msg=name)
+    with pytest.raises(TypeError):
+        C + object()
+
+
+def test_feedback_of_an_irrational_loop() -> None:
+    C = foc.follc(2.0, 0.5, 0.1, 0.8)
+    L = C * G
+    ls = L(S)
+    T = foc.feedback(L)
+    assert isinstance(T, ImplicitTF)
+    assert repr(T).startswith("ImplicitTF(feedback(2 * ((0.5s + 1)/(0.05s + 1))^0.8")
+    np.testing.assert_allclose(T(S), ls / (1 + ls), rtol=1e-14)
+    np.testing.assert_allclose(L.feedback()(S), ls / (1 + ls), rtol=1e-14)
+    np.testing.assert_allclose(foc.feedback(G, C)(S), G(S) / (1 + ls), rtol=1e-14)
+    np.testing.assert_allclose(foc.feedback(G, C, sign=1)(S), G(S) / (1 - ls), rtol=1e-14)
+    assert isinstance(T.loop, FactorTF)
+    np.testing.assert_allclose(T.loop(S), ls, rtol=1e-14)
+    np.testing.assert_allclose(foc.feedback(G, C, sign=1).loop(S), -ls, rtol=1e-14)
+    with pytest.raises(ValueError, match="sign"):
+        foc.feedback(L, 1, sign=2)
+    with pytest.raises(TypeError, match="other"):
+        L.feedback(object())
+
+
+def test_closed_loop_step_response_matches_the_rational_reference() -> None:
+    """feedback(k LEAD G) with the FactorTF lead (Talbot inversion) against the FOTF loop."""
+    for k, tf in ((1.0, 10.0), (3.0, 5.0)):
+        t = np.linspace(0.0, tf, 41)
+        r = foc.step_response(foc.feedback(k * LEAD * G), t)
+        ref = foc.step_response(foc.feedback(k * LEAD_FOTF * G), t, method="exact")
+        np.testing.assert_allclose(r.outputs, ref.outputs, rtol=0, atol=1e-11)
+    # poles -0.46 +- 1.13j seen up to t = 15 lie outside the fixed Talbot contour: the
+    # inversion says so instead of returning wrong values silently
+    with pytest.warns(foc.AccuracyWarning, match="not reliable"):
+        foc.step_response(foc.feedback(3.0 * LEAD * G), np.linspace(0.0, 15.0, 61))
+
+
+@pytest.mark.parametrize("k", [0.5, 3.0, 5.9, 6.1, 20.0])
+def test_closed_loop_stability_by_nyquist_matches_routh(k: float) -> None:
+    """k/(s(s+1)(s+2)): s^3 + 3 s^2 + 2 s + k is Hurwitz iff 0 < k < 6 (Routh)."""
+    one = FactorTF(1.0, ((1.0, 1.0, 1.0, 1.0, 0.7),))  # ((s+1)/(s+1))^0.7 = 1, irrational form
+    rep = foc.stability(foc.feedback(k * one * G))
+    assert rep.method == "nyquist"
+    assert rep.stable is (k < 6.0)
+    assert rep.stable == foc.stability(foc.feedback(k * G)).stable
+    if k > 6.0:
+        assert rep.n_unstable == 2
+
+
+def test_closed_loop_stability_of_an_fo_lead_lag() -> None:
+    """The FO lead (alpha = 0.8) lies between the gain and the alpha = 1 lead; the
+    verdicts against the FOTF loops with alpha = 1 and with the bare gain."""
+    for k in (2.0, 5.0, 12.0):
+        fo = foc.stability(foc.feedback(k * foc.follc(1.0, 0.5, 0.1, 0.8) * G))
+        integer = foc.stability(foc.feedback(k * LEAD_FOTF * G))
+        assert fo.method == "nyquist"
+        if integer.stable and foc.stability(foc.feedback(k * G)).stable:
+            assert fo.stable, k
+
+
+def test_open_loop_factor_tf_stability() -> None:
+    C = foc.follc(2.0, 0.5, 0.1, 0.8)
+    rep = foc.stability(C)
+    assert rep.stable and rep.method == "factor-poles"
+    rep = foc.stability(C * G)  # the plant's integrator
+    assert rep.marginal and not rep.stable
+    # the PI^lambda factor ((s + 1)/s)^0.5 of Book eq. (9.2) is singular at s = 0
+    rep = foc.stability(FactorTF(1.0, ((1.0, 1.0, 1.0, 0.0, 0.5),)))
+    assert rep.marginal and not rep.stable and "singular at s = 0" in rep.message
+    rep = foc.stability(C * foc.fotf("1/(s-1)"))
+    assert not rep.stable and not rep.marginal and rep.n_unstable == 1
+
+
+def test_implicit_model_without_a_loop_is_not_decided() -> None:
+    rep = foc.stability(binomial_factor(1.0, -0.5))
+    assert rep.method == "not-decided"
+    assert not rep.stable and not rep.marginal and math.isnan(rep.n_unstable)
+    assert "poles are not known" in rep.message
+    assert not foc.is_stable(binomial_factor(1.0, -0.5))
