@@ -291,3 +291,41 @@ def test_stability_margins_selects_a_far_crossover_near_gain_crossing() -> None:
     assert wpc == pytest.approx(roots[k], rel=1e-13)
     assert gm == pytest.approx(1 / abs(L(1j * roots[k])), rel=1e-12)
     assert wpc > 1000 / T and abs(gm - 1) < 1e-4
+
+
+def test_stability_margins_far_gain_crossover_of_a_slowly_decaying_loop() -> None:
+    """|L0| = 2 w^0.97/|1 + j w| falls through 1 near 1.08e10 rad/s (w T ~ 5e8).
+
+    The selected phase crossover is the -180 deg one next to that gain
+    crossover (reference: the gain crossover and the 8 crossovers around it
+    by mpmath at 30 digits); the dense search listed a phase-0 point there.
+    """
+    L = foc.fotf("2s^0.97/(s+1)*exp(-0.05s)")
+    gm, _, sm, wpc, wgc, wms = foc.stability_margins(L)
+    _, _, _, _, wgc_all, _ = foc.stability_margins(L, returnall=True)
+    T = 0.05
+    period = 2 * math.pi / T
+
+    def mp_L(w: mpmath.mpf) -> mpmath.mpc:
+        s = mpmath.mpc(0, w)
+        return 2 * s ** mpmath.mpf("0.97") / (s + 1) * mpmath.exp(-mpmath.mpf("0.05") * s)
+
+    with mpmath.workdps(30):
+        wg = mpmath.findroot(lambda w: abs(mp_L(w)) - 1, mpmath.mpf(2) ** (1 / mpmath.mpf("0.03")))
+        assert wgc_all.size == 2 and wgc_all[1] == pytest.approx(float(wg), rel=1e-12)
+        first = wg + (mpmath.arg(mp_L(wg)) + mpmath.pi) / T
+        cross = []
+        for m in range(-4, 4):
+            x = mpmath.findroot(lambda v: mpmath.im(mp_L(v)), first + m * period)
+            assert mpmath.re(mp_L(x)) < 0
+            cross.append((abs(mpmath.log(abs(mp_L(x)))), x))
+        best, wbest = min(cross)
+        assert abs(wpc - float(wbest)) < 1e-12 * wpc
+        assert abs(math.log(gm)) == pytest.approx(float(best), rel=1e-3)  # |log gm| ~ 1e-10
+        h = mp_L(mpmath.mpf(wpc))
+        assert mpmath.re(h) < 0 and abs(mpmath.im(h) / h) < 1e-6
+        # |1 + L| ~ 1e-8 there: the double phase w T carries eps w T = 6e-8 rad
+        ref = float(abs(1 + mp_L(mpmath.mpf(wms))))
+        assert abs(sm - ref) < 4 * np.finfo(float).eps * wms * T
+        assert sm < 1e-7 and abs(wms - float(wg)) < 4 * period
+    assert wgc == pytest.approx(float(wgc_all[0]), rel=1e-15)

@@ -24,6 +24,7 @@ import numpy as np
 from .._typing import ComplexArray, FloatArray
 from .._validation import check_real
 from ..lti._causality import advanced_loop_reason, noncausal_reason
+from ..lti._coerce import is_implicit_model
 from ..lti.fotf import FOTF
 from ..lti.fpoly import ORDER_TOL
 from ._delay_periods import period_crossings, slow_cells
@@ -293,8 +294,13 @@ def stability_margins(sys: Any, returnall: bool = False, epsw: float = 0.0) -> t
 
     Parameters
     ----------
-    sys : FOTF, SISO FOSS or SISO control.TransferFunction/StateSpace
+    sys : FOTF, SISO FOSS, SISO control.TransferFunction/StateSpace, FactorTF or ImplicitTF
         Loop transfer function L(s) (delays allowed, also inside num/den).
+        An irrational loop (:class:`focontrol.design.FactorTF`, e.g.
+        ``follc(...) * G``, or :class:`focontrol.ident.ImplicitTF`) is
+        searched on a refined grid over a band around its break
+        frequencies (1e-6..1e6 rad/s for an ImplicitTF; an AccuracyWarning
+        when |L| is still >= 1 at its top), crossings refined to ~1e-14.
     returnall : bool, default False
         If True, return every margin found; otherwise the smallest ones,
         selected exactly as ``control.stability_margins`` does.
@@ -357,7 +363,9 @@ def stability_margins(sys: Any, returnall: bool = False, epsw: float = 0.0) -> t
     crossovers, which do not depend on T, are searched over the whole range.
     Loops with delays inside num/den are searched up to max(1000/T,
     100 w_break). Every crossover is refined to ~1e-15 relative by a
-    bracketed solver. Cost O(n_terms N) with N ~ 100 points per decade plus
+    bracketed solver; far out, the double-precision delay phase w T carries
+    an absolute error ~eps w T, which bounds the accuracy of |1 + L| there
+    (1e-7 at w T = 5e8). Cost O(n_terms N) with N ~ 100 points per decade plus
     pi/(4T)-spaced points up to w_end (about 1300 for w_end = 1000/T), plus
     O(n_terms) per point of the delay-free grid for the slow tail.
 
@@ -376,21 +384,29 @@ def stability_margins(sys: Any, returnall: bool = False, epsw: float = 0.0) -> t
     if not isinstance(returnall, (bool, np.bool_)):
         raise TypeError(f"returnall must be a bool, got {type(returnall).__name__}")
     epsw = check_real("epsw", epsw, ge=0.0)
-    g = _siso_fotf(sys)
-    reason = noncausal_reason(g) or advanced_loop_reason(g)
-    if reason is not None:
-        raise ValueError(f"stability margins are not defined: {reason}")
-    if g.is_zero():
-        w180 = wc = wstab = np.zeros(0)
+    if is_implicit_model(sys):
+        from ._implicit_margins import implicit_crossings
+
+        g: Any = sys
+        w180, wc, wstab = implicit_crossings(sys, epsw)
+        with np.errstate(all="ignore"):
+            h180 = np.asarray(g(1j * w180), dtype=complex)
     else:
-        w180, wc, wstab = _crossings(g, epsw)
-        if epsw == 0.0:
-            k0 = g.dcgain()
-            if math.isfinite(k0) and k0 < 0:
-                w180 = np.r_[0.0, w180]
-    h180 = np.asarray(g(1j * w180), dtype=complex)
-    if w180.size and w180[0] == 0.0:
-        h180[0] = g.dcgain()
+        g = _siso_fotf(sys)
+        reason = noncausal_reason(g) or advanced_loop_reason(g)
+        if reason is not None:
+            raise ValueError(f"stability margins are not defined: {reason}")
+        if g.is_zero():
+            w180 = wc = wstab = np.zeros(0)
+        else:
+            w180, wc, wstab = _crossings(g, epsw)
+            if epsw == 0.0:
+                k0 = g.dcgain()
+                if math.isfinite(k0) and k0 < 0:
+                    w180 = np.r_[0.0, w180]
+        h180 = np.asarray(g(1j * w180), dtype=complex)
+        if w180.size and w180[0] == 0.0:
+            h180[0] = g.dcgain()
     hc = np.asarray(g(1j * wc), dtype=complex)
     hs = np.asarray(g(1j * wstab), dtype=complex)
     with np.errstate(divide="ignore"):
@@ -424,8 +440,9 @@ def margin(sys: Any) -> tuple[float, float, float, float]:
 
     Parameters
     ----------
-    sys : FOTF, SISO FOSS or SISO control.TransferFunction/StateSpace
-        Loop transfer function L(s).
+    sys : FOTF, SISO FOSS, SISO control.TransferFunction/StateSpace, FactorTF or ImplicitTF
+        Loop transfer function L(s) (irrational loops as in
+        :func:`stability_margins`).
 
     Returns
     -------
