@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.special import erfcx
 
-from focontrol.fode import PECE, solve_fode
+from focontrol.fode import PECE, PITrapz, solve_fode
 from focontrol.fode._weights import rectangle_weights, trapezoid_start, trapezoid_weights
 
 
@@ -45,6 +45,53 @@ def test_scalar_pece_matches_naive_formulas() -> None:
     res3 = solve_fode(lambda t, y: -y, (0.0, 1.0), [1.0], 0.5, h=0.01,
                       method=PECE(corrector_iterations=3))
     assert res3.nfev == 1 + 4 * 100
+
+
+def _naive_pi_trapz(fun, dfun, y0: float, alpha: float, h: float, n_steps: int) -> np.ndarray:
+    """Implicit product trapezoid with O(N^2) sums, each step solved by full Newton."""
+    size = n_steps + 1
+    a = trapezoid_weights(alpha, size)
+    start = trapezoid_start(alpha, size)
+    ha = h**alpha
+    y = np.zeros(size)
+    f = np.zeros(size)
+    y[0] = y0
+    f[0] = fun(0.0, y0)
+    for n in range(1, size):
+        t = n * h
+        rhs = y0 + ha * (start[n] * f[0] + sum(a[n - j] * f[j] for j in range(1, n)))
+        yn = y[n - 1]
+        for _ in range(50):  # exact Jacobian, iterated to rounding level
+            step = (yn - rhs - ha * a[0] * fun(t, yn)) / (1.0 - ha * a[0] * dfun(t, yn))
+            yn -= step
+            if abs(step) <= 1e-17 * (1.0 + abs(yn)):
+                break
+        y[n] = yn
+        f[n] = fun(t, yn)
+    return y
+
+
+def test_scalar_implicit_step_reuses_the_newton_iterates() -> None:
+    # the scalar path takes f at the accepted iterate from the secant of the last
+    # two iterates (no extra call): 2 calls per step, same solution as an exact
+    # evaluation (array path) and as an O(N^2) reference solved to rounding level
+    def fun(t: float, y: float) -> float:
+        return math.cos(t) - y**3
+
+    n_steps = 300
+    ref = _naive_pi_trapz(fun, lambda t, y: -3.0 * y**2, 0.5, 0.6, 0.01, n_steps)
+    for tol in (1e-10, 1e-14):
+        res = solve_fode(lambda t, y: np.cos(t) - y**3, (0.0, 3.0), [0.5], 0.6, h=0.01,
+                         method=PITrapz(tol=tol))
+        arr = solve_fode(lambda t, y: np.cos(t) - y**3, (0.0, 3.0), [[0.5]], 0.6, h=0.01,
+                         method=PITrapz(tol=tol), vectorized=True)
+        assert res.success and arr.success
+        np.testing.assert_allclose(res.y[0], arr.y[0, 0], rtol=0, atol=1e-15)
+        np.testing.assert_allclose(res.y[0], ref, rtol=0, atol=2.0 * tol)
+    # a fine grid: every step after the first accepts its second update by the secant
+    fine = solve_fode(lambda t, y: np.cos(t) - y**3, (0.0, 1.0), [0.5], 0.6, h=1e-4,
+                      method="pi-trapz")
+    assert fine.success and fine.nfev <= 2 * 10_000 + 5
 
 
 @pytest.mark.parametrize("method", ["pece", "pi-trapz", "gl", "l1"])

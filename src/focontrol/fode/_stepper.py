@@ -35,6 +35,9 @@ from ._history import _BLOCK, _Memory
 
 __all__: list[str] = []
 
+#: Unit roundoff scale of the secant test in :meth:`_ScalarNewton.solve`.
+_EPS = float(np.finfo(np.float64).eps)
+
 #: Offsets O^(r) of every kernel, shape (N + 1, n_cols), from f(t0, y0) per column.
 Offsets = Callable[[FloatArray], list[FloatArray]]
 
@@ -328,8 +331,18 @@ class _ScalarNewton:
         self.inv = 1.0 / den
 
     def solve(self, t: float, rhs: float, y: float, fy: float) -> tuple[float, float]:
-        """Return (y, f(t, y)) solving the step equation; ``fy = f(t, y_guess)``."""
+        """Return (y, f(t, y)) solving the step equation; ``fy = f(t, y_guess)``.
+
+        f at the accepted iterate y - dy comes from the secant through the
+        last two iterates, f(y) - (f(y) - f(y_prev)) / (y - y_prev) * dy,
+        instead of one more call of f, when |dy| |y - y_prev| <= eps (1 +
+        |y|)^2: its error |f''| |dy| |y - y_prev| / 2 plus a rounding of
+        eps |f| |dy / (y - y_prev)| is then at the level of rounding (for
+        |f''| of the order of |f| / (1 + |y|)^2). Otherwise (coarse steps,
+        acceptance at the first update) f is called.
+        """
         g, tol, f = self.gamma, self.tol, self.f
+        y_prev = f_prev = math.nan  # the iterate before y (none yet)
         for attempt in range(2):
             fresh = False
             if self.inv != self.inv or attempt == 1:  # nan: no matrix yet
@@ -339,15 +352,20 @@ class _ScalarNewton:
             prev = math.inf
             for _ in range(self.max_iter):
                 dy = inv * (y - rhs - g * fy)
-                y -= dy
-                fy = f(t, y)
+                y_new = y - dy
                 size = abs(dy)
-                scale = tol * (1.0 + abs(y))
-                if size <= scale:
-                    return y, fy
+                scale = tol * (1.0 + abs(y_new))
                 rate = size / prev  # 0 on the first iteration (prev = inf)
-                if 0.0 < rate < 1.0 and rate / (1.0 - rate) * size <= scale:
-                    return y, fy  # contraction estimate of the remaining error
+                if size <= scale or (
+                    0.0 < rate < 1.0 and rate / (1.0 - rate) * size <= scale
+                ):  # converged, directly or by the contraction estimate
+                    last = abs(y - y_prev)  # nan if there is no earlier iterate
+                    if last > 0.0 and size * last <= _EPS * (1.0 + abs(y_new)) ** 2:
+                        return y_new, fy - (fy - f_prev) / (y - y_prev) * dy
+                    return y_new, f(t, y_new)
+                y_prev, f_prev = y, fy
+                y = y_new
+                fy = f(t, y)
                 if not size < math.inf or (rate > 0.5 and not fresh):
                     break  # stalled with an old matrix: refresh it
                 prev = size
