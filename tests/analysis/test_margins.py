@@ -329,3 +329,28 @@ def test_stability_margins_far_gain_crossover_of_a_slowly_decaying_loop() -> Non
         assert abs(sm - ref) < 4 * np.finfo(float).eps * wms * T
         assert sm < 1e-7 and abs(wms - float(wg)) < 4 * period
     assert wgc == pytest.approx(float(wgc_all[0]), rel=1e-15)
+
+
+def test_dense_search_past_its_linear_grid_lists_no_phase_zero_points(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Past the pi/(4T)-spaced points a grid cell spans many delay periods.
+
+    Its bracket can hold a phase-0 root of Im L; only Re L < 0 roots are
+    phase crossovers (with the linear grid cut to 1000 points, 60 of 2725
+    roots of 2e^{-s}/(s+1) on [1e3, 1e5] were phase-0 points).
+    """
+    import functools
+
+    from focontrol.analysis import margins
+    from focontrol.analysis.frequency import _analysis_grid
+
+    monkeypatch.setattr(
+        margins, "_analysis_grid", functools.partial(_analysis_grid, max_linear=1000)
+    )
+    g = foc.fotf("2exp(-1s)/(s+1)")
+    w180, _, _ = margins._crossings_on(g, 1e3, 1e5, gain=False)
+    assert w180.size > 2000
+    h = g(1j * w180)
+    # phase -180 deg up to the rounding of w T (eps w T <= 2e-11 rad here)
+    np.testing.assert_allclose(np.abs(np.angle(h)), math.pi, rtol=0, atol=1e-9)

@@ -113,6 +113,9 @@ def _crossings_on(
     u = np.where(np.abs(u - ur) <= 1e-12, ur, u)
     idx = np.flatnonzero(np.floor(u[1:]) != np.floor(u[:-1]))
     w180 = _solve_brackets(_phase_fn(g), w, idx)
+    # a bracket wider than a delay period (past the linear grid) may hold a
+    # phase-0 root of Im L instead: not a phase crossover
+    w180 = w180[np.real(np.asarray(g(1j * w180), dtype=complex)) < 0]
 
     # gain crossovers: log|L| = 0
     wc = _gain_crossings(g, w, H) if gain else empty
