@@ -512,7 +512,11 @@ def march_implicit(
     """March y_n = v_n + gamma f(t_n, y_n), v_n = O_n + c S_n, n = 1..N.
 
     ``memory`` stores f_n (or y_n when ``store_y``); the Newton initial guess
-    is the explicit value v_n + gamma f_{n-1}.
+    is v_n + gamma (2 f_{n-1} - f_{n-2}) (f linearly extrapolated; v_n + gamma
+    f_0 at n = 1), within O(gamma h^2 f'') of y_n on a smooth solution, so that
+    on fine grids the first update usually meets the tolerance: two
+    evaluations of f per step, and a result closer to the exact root of the
+    step equation than from the guess v_n + gamma f_{n-1}.
     """
     if prob.use_lists and prob.n == 1:
         return _implicit_scalar(prob, memory, offsets, scale, gamma, tol, max_iter, store_y)
@@ -544,6 +548,7 @@ def _implicit_scalar(
     fsum, fmap, fmul = sum, map, mul
     far, signal = memory.far, memory.signal
     first = y0 if store_y else f_prev
+    f_old = f_prev
     for a in range(0, size, _BLOCK):
         b = min(a + _BLOCK, size)
         tl = t_all[a:b].tolist()
@@ -561,7 +566,8 @@ def _implicit_scalar(
             for d in range(d0, b - a):
                 tn = tl[d]
                 rhs = ol[d] + sv * (fl[d] + fsum(fmap(fmul, kern[d], cur)))
-                guess = rhs + g * f_prev
+                guess = rhs + g * (f_prev + (f_prev - f_old))
+                f_old = f_prev
                 yn, f_prev = solve(tn, rhs, guess, f(tn, guess))
                 ys.append(yn)
                 cur.append(yn if store_y else f_prev)
@@ -597,6 +603,7 @@ def _implicit_lists(
     fsum, fmap, fadd, fmul, lappend = sum, map, add, mul, list.append
     muls = [mul] * n
     first = y0 if store_y else f_prev
+    f_old = f_prev
     for a in range(0, size, _BLOCK):
         b = min(a + _BLOCK, size)
         tl = t_all[a:b].tolist()
@@ -615,7 +622,9 @@ def _implicit_lists(
                 tn = tl[d]
                 near_d = fmap(fsum, fmap(fmap, muls, kern[d], cur))
                 rhs = list(fmap(fadd, ol[d], fmap(fmul, sv, fmap(fadd, fl[d], near_d))))
-                guess = list(fmap(fadd, rhs, fmap(fmul, g, f_prev)))
+                trend = fmap(fadd, f_prev, fmap(sub, f_prev, f_old))  # 2 f_{n-1} - f_{n-2}
+                guess = list(fmap(fadd, rhs, fmap(fmul, g, trend)))
+                f_old = f_prev
                 yn, f_prev = newton.solve(tn, rhs, guess, f(tn, guess))
                 rows.append(yn)
                 any(fmap(lappend, cur, yn if store_y else f_prev))  # cur[c].append(...)
@@ -644,11 +653,13 @@ def _implicit_arrays(
     (off,) = offsets(f_prev.reshape(-1))
     g = gamma.reshape(n, k)
     newton = _ArrayNewton(prob, g, tol, max_iter)
+    f_old = f_prev
     for m in range(1, size):
         tn = float(t_all[m])
         rhs = (off[m] + scale * memory.sums(m)[0]).reshape(n, k)
         try:
-            guess = rhs + g * f_prev
+            guess = rhs + g * (f_prev + (f_prev - f_old))
+            f_old = f_prev
             f_guess = prob.f_array(tn, guess)
             yn, fn = newton.solve(tn, rhs, guess, f_guess)
         except _StepFailure as exc:

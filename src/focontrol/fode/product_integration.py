@@ -41,8 +41,10 @@ class PITrapz(_NewtonMethod):
     (alpha < 1). Any alpha > 0. The iteration matrix I - h^alpha a_0 J is
     kept between steps (simplified Newton) and refreshed when the iteration
     stalls, from ``jac`` when given (else forward differences), so ``jac`` is
-    called a few times per run, not per step. Cost
-    O(N log^2 N) for the memory plus about 2-3 evaluations of fun per step.
+    called a few times per run, not per step. The Newton guess extrapolates
+    f linearly from the last two steps, so on a fine grid one update
+    usually meets ``tol``. Cost O(N log^2 N) for the memory plus about 2
+    evaluations of fun per step (3 on coarse grids).
     """
 
     @property
