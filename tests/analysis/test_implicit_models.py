@@ -126,3 +126,44 @@ def test_implicit_model_without_a_loop_is_not_decided() -> None:
     assert not rep.stable and not rep.marginal and math.isnan(rep.n_unstable)
     assert "poles are not known" in rep.message
     assert not foc.is_stable(binomial_factor(1.0, -0.5))
+
+
+@pytest.mark.parametrize("k", [1.0, 3.0, 10.0])
+def test_margins_of_a_factor_tf_loop_match_the_rational_loop(k: float) -> None:
+    """The FactorTF lead with exponent 1 is rational: every margin and frequency agrees."""
+    got = foc.stability_margins(k * LEAD * G)
+    ref = foc.stability_margins(k * LEAD_FOTF * G)
+    np.testing.assert_allclose(got, ref, rtol=1e-13)
+    assert foc.margin(k * LEAD * G) == pytest.approx(foc.margin(k * LEAD_FOTF * G), rel=1e-13)
+
+
+def test_margins_of_a_delayed_factor_tf_loop_list_the_same_crossovers() -> None:
+    Gd = foc.fotf("exp(-0.3s)/(s+1)")
+    got = foc.stability_margins(2.0 * LEAD * Gd, returnall=True)
+    ref = foc.stability_margins(2.0 * LEAD_FOTF * Gd, returnall=True)
+    for a, b in zip(got, ref, strict=True):
+        assert a.shape == b.shape
+        np.testing.assert_allclose(a, b, rtol=1e-13)
+
+
+def test_margins_of_the_fo_lead_lag_loop_match_the_design_measurement() -> None:
+    """foc.margin(follc(...) * G) against the design module's own re-measurement
+    (phase from the exact continuous phase, a different search)."""
+    from focontrol.design._factor_loop import measure_factor_loop
+
+    L = foc.follc(2.0, 0.5, 0.1, 0.8) * G
+    gm, pm, wcg, wcp = foc.margin(L)
+    m = measure_factor_loop(L)
+    assert (gm, pm, wcg, wcp) == pytest.approx((m["gm"], m["pm"], m["wcg"], m["wcp"]), rel=1e-12)
+
+
+def test_margins_of_an_implicit_tf_loop() -> None:
+    """(1 + s)^-1 as an ImplicitTF times 3/(s (s+2)) is 3/(s (s+1)(s+2))."""
+    L = binomial_factor(1.0, -1.0) * foc.fotf("3/(s*(s+2))")
+    got = foc.stability_margins(L)
+    ref = foc.stability_margins(foc.fotf("3/(s*(s+1)*(s+2))"))
+    np.testing.assert_allclose(got[:5], ref[:5], rtol=1e-13)
+    assert got[5] == pytest.approx(ref[5], rel=1e-9)  # the minimum by a central difference
+    assert foc.stability_margins(L, epsw=10.0)[0] == math.inf
+    with pytest.warns(foc.AccuracyWarning, match="gain crossover may lie beyond"):
+        foc.stability_margins(binomial_factor(1.0, -1.0) * foc.fotf("1e8"))

@@ -204,11 +204,11 @@ class FactorTF:
             out.extend(_features(self.rest))
         return out
 
-    def log_derivative(self, s: complex) -> complex:
-        """s H'(s)/H(s) of the factors (the FOTF part excluded)."""
-        out = 0j
+    def log_derivative(self, s: Any) -> Any:
+        """s H'(s)/H(s) of the factors (the FOTF part excluded), at a point or an array."""
+        out: Any = 0j
         for a, b, c, d, e in self.factors:
-            out += e * (a * s / (a * s + b) - c * s / (c * s + d))
+            out = out + e * (a * s / (a * s + b) - c * s / (c * s + d))
         return out
 
     def low_frequency(self) -> tuple[float, float]:
