@@ -78,6 +78,8 @@ class _Memory:
         ]
         self.signal: FloatArray = np.zeros((self.size, n_cols))
         self.far: FloatArray = np.zeros((self.size, self.n_ker, n_cols))
+        # far as rows (n, r) of the stacked squares (a view): one += per dense square
+        self._far_rows: FloatArray = self.far.reshape(self.size * self.n_ker, n_cols)
         self._dense: dict[tuple[int, int], FloatArray] = {}
         self._fft: dict[tuple[int, int], FloatArray] = {}
         self._heads: dict[int, FloatArray] = {}
@@ -175,6 +177,17 @@ class _Memory:
         length = _BLOCK * (q & -q)
         n_tgt = min(length, self.size - m)
         src = self.signal[m - length : m]
+        if length <= _DENSE and len(self._groups) == 1:
+            # the frequent small squares (every leaf end): rows of the targets only
+            idx = self._groups[0][0]
+            rows = self._toeplitz(0, length)[: n_tgt * self.n_ker]
+            if isinstance(idx, slice):
+                self._far_rows[m * self.n_ker : (m + n_tgt) * self.n_ker] += rows.dot(src)
+            else:
+                self._far_rows[m * self.n_ker : (m + n_tgt) * self.n_ker, idx] += (
+                    rows.dot(src[:, idx])
+                )
+            return
         for g, (idx, _ker) in enumerate(self._groups):
             if isinstance(idx, slice):
                 self.far[m : m + n_tgt] += self._square(g, length, src, n_tgt)

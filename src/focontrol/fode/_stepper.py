@@ -93,21 +93,22 @@ def _pece_scalar(
         f0 = f(float(t_all[0]), y0)
     except _StepFailure as exc:
         return _failed(prob, y, 0, exc)
-    off_p, off_c = offsets(np.array([f0]))
-    (near,) = memory.near_lists()
-    kp, kc = near
-    sp, sc, g = float(scales[0][0]), float(scales[1][0]), float(gamma[0])
+    # v^(r)_n = (O^(r)_n + c^(r) F^(r)_n) + sum_j (c^(r) k^(r)_{n-j}) f_j, the first
+    # part per leaf in numpy (F = far field), the near sum with the kernels scaled
+    pre_all = np.stack(offsets(np.array([f0])), axis=1)[:, :, 0]  # (N + 1, 2)
+    scl = np.array([scales[0][0], scales[1][0]])
+    kp, kc = _scaled_near(memory, [scales[0][:1], scales[1][:1]])[0]
+    g = float(gamma[0])
     far, signal = memory.far, memory.signal
     monitor = _monitor(prob)
     # fun inlined (as in Problem.scalar_rhs): this loop is the hot path of n = 1
-    fun, array, ndarray, value = prob._fun, np.array, np.ndarray, prob.scalar_value
+    fun, array, value = prob._fun, np.array, prob.scalar_value
     fsum, fmap, fmul = sum, map, mul
     yp = fp = yn = fn = 0.0
     for a in range(0, size, _BLOCK):
         b = min(a + _BLOCK, size)
         tl = t_all[a:b].tolist()
-        fpl, fcl = far[a:b, 0, 0].tolist(), far[a:b, 1, 0].tolist()
-        opl, ocl = off_p[a:b, 0].tolist(), off_c[a:b, 0].tolist()
+        pl, cl = (pre_all[a:b] + scl * far[a:b, :, 0]).T.tolist()
         cur: list[float] = []
         ys: list[float] = []
         d0 = 0
@@ -115,16 +116,20 @@ def _pece_scalar(
             cur.append(f0)
             ys.append(y0)
             d0 = 1
-        d = d0
         push_y, push_f = ys.append, cur.append
         try:
-            for d in range(d0, b - a):
-                tn = tl[d]
-                yp = opl[d] + sp * (fpl[d] + fsum(fmap(fmul, kp[d], cur)))
-                base = ocl[d] + sc * (fcl[d] + fsum(fmap(fmul, kc[d], cur)))
+            for tn, p0, c0, kpd, kcd in zip(
+                tl[d0:], pl[d0:], cl[d0:], kp[d0:], kc[d0:], strict=False
+            ):
+                yp = p0 + fsum(fmap(fmul, kpd, cur))
+                base = c0 + fsum(fmap(fmul, kcd, cur))
                 out = fun(tn, array([yp]))
-                r = out.item() if type(out) is ndarray and out.size == 1 else None
-                fp = r if type(r) is float and r - r == 0.0 else value(out, r)
+                try:
+                    fp = out.item()
+                except (AttributeError, ValueError):  # not an array of one element
+                    fp = value(out)
+                if type(fp) is not float or fp - fp != 0.0:
+                    fp = value(out, fp)
                 yn = base + g * fp
                 if mu > 1:
                     for _ in range(mu - 1):
@@ -132,15 +137,18 @@ def _pece_scalar(
                 if yn - yn != 0.0:
                     raise _StepFailure("the solution is not finite")
                 out = fun(tn, array([yn]))
-                r = out.item() if type(out) is ndarray and out.size == 1 else None
-                fn = r if type(r) is float and r - r == 0.0 else value(out, r)
+                try:
+                    fn = out.item()
+                except (AttributeError, ValueError):
+                    fn = value(out)
+                if type(fn) is not float or fn - fn != 0.0:
+                    fn = value(out, fn)
                 push_y(yn)
                 push_f(fn)
         except _StepFailure as exc:
             prob.nfev += (len(ys) - d0) * 2 + 1  # the failing step made at least one call
-
             y[a : a + len(ys), 0] = ys
-            return _failed(prob, y, a + d, exc)
+            return _failed(prob, y, a + len(ys), exc)
         prob.nfev += (b - a - d0) * 2
         y[a:b, 0] = ys
         signal[a:b, 0] = cur
@@ -152,6 +160,15 @@ def _pece_scalar(
             if msg is not None:
                 return _stop(prob, y, b - 1, msg)
     return _Outcome(y.T.copy(), True, _DONE)
+
+
+def _scaled_near(memory: _Memory, scales: list[FloatArray]) -> list[list[list[list[float]]]]:
+    """Near-field kernels times the scales: ``out[c][r][d] = [c_r k_d, ..., c_r k_1]``."""
+    near = memory.near_lists()
+    return [
+        [[[float(scales[r][c]) * v for v in ks] for ks in near[c][r]] for r in range(memory.n_ker)]
+        for c in range(memory.n_cols)
+    ]
 
 
 def _by_step(memory: _Memory) -> list[list[list[list[float]]]]:
