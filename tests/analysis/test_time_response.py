@@ -547,6 +547,24 @@ def test_default_response_agrees_with_exact(model, tfinal, kind) -> None:
     assert r.method == "exact" or r.order == 3
 
 
+@needs_ml
+def test_default_response_over_thousands_of_periods_falls_back_to_exact() -> None:
+    """Poles -0.00085 +- 1.64j: the default horizon (8276 s, 2163 periods) is beyond
+    what the refined order-3 step reaches at 131072 samples; it grew spuriously to an
+    'estimated error' of 5e41 (SettlingMin -71196). Now the exact solution is used,
+    and the only warning left is the grid's (too coarse to plot the oscillation)."""
+    G = foc.fotf("1/(0.8s^2.2+0.5s^0.9+1)")
+    T = foc.feedback(foc.fopid(1, 0.5, 0.2, 0.9, 0.8) * G)
+    with pytest.warns(foc.AccuracyWarning, match="samples per period") as rec:
+        r = foc.step_response(T)
+    assert not [w for w in rec if "estimated error" in str(w.message)]
+    assert r.method == "exact"
+    idx = np.arange(1, r.time.size, 997)
+    ref = foc.step_response(T, r.time[idx], method="exact").outputs
+    assert np.max(np.abs(r.outputs[idx] - ref)) <= 1e-12
+    assert r.outputs.min() >= 0.0 and r.outputs.max() < 1.5
+
+
 def test_default_step_response_of_loop_delay_model_converges() -> None:
     # a loop delay has no exact method: the default agrees with a 16x finer
     # order-3 reference (the delay-free part carries the starting weights)

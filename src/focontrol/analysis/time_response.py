@@ -28,7 +28,12 @@ Methods:
     The exact method where it is reliable and cheap, otherwise ``"gl"`` of
     order 3 on the requested grid refined by 2, 4, ... until the Richardson
     estimate of its error is below 2e-4 of the response's scale: default
-    responses are accurate to about 1e-3 whatever the grid.
+    responses are accurate to about 1e-3 whatever the grid. Where the
+    refinement cannot get there (a loop with poles next to the imaginary
+    axis, seen over thousands of periods), the exact method is used if it
+    is reliable at up to 2e6 evaluations (a few seconds), otherwise the
+    A-stable order 2 when it does better, and an AccuracyWarning gives the
+    estimate that remains.
 
 Default grids (:mod:`focontrol.analysis._time_grid`) follow the model's
 modes. gl grids are uniform, t_k = k h from 0 (the exact method takes any
@@ -75,6 +80,10 @@ _MAX_ORDER = 6
 _AUTO_MAX_DEGREE = 24
 #: ... and up to this many Mittag-Leffler evaluations (samples x partial fractions).
 _AUTO_EXACT_BUDGET = 25_000
+#: ... and, when the refined gl step cannot reach its target (a very lightly damped
+#: loop over a long horizon), up to this many (about 3 us each, 6 s) before warning.
+_AUTO_EXACT_FALLBACK = 2_000_000
+_FALLBACK_MAX_DEGREE = 64
 #: Default order of the Lubich formula of step and impulse responses: 3 for
 #: "auto" (its refinement also steps out of the small instability sliver of
 #: the third-order formula next to the imaginary axis), 2 (A-stable, no
@@ -413,11 +422,15 @@ def _exact_available() -> bool:
     return True
 
 
-def _exact_terms(g: FOTF) -> int | None:
-    """Number of partial fractions of g if the exact method is reliable for it, else None."""
+def _exact_terms(g: FOTF, max_degree: int = _AUTO_MAX_DEGREE) -> int | None:
+    """Number of partial fractions of g if the exact method is reliable for it, else None.
+
+    Reliable: commensurate of lambda-degree <= max_degree without loop delays,
+    with partial fractions that reproduce g to 1e-10.
+    """
     if g.has_loop_delay():
         return None
-    form = g.commensurate_order(max_degree=_AUTO_MAX_DEGREE)
+    form = g.commensurate_order(max_degree=max_degree)
     if not form.success:
         return None
     from .exact_response import ml_partial_fractions
@@ -518,6 +531,27 @@ def _gl_refined(
             if est <= _AUTO_RTOL or scale == 0.0:
                 return cur, dropped, est, True
     return prev, dropped, est, False
+
+
+def _auto_fallback(
+    g: FOTF, t: FloatArray, h: float, m: int, p: int, y: FloatArray, est: float
+) -> tuple[FloatArray, float, str]:
+    """Second try of "auto" where the refined gl step missed its target.
+
+    The exact Mittag-Leffler solution when it is reliable and costs at most
+    _AUTO_EXACT_FALLBACK evaluations (returned with error estimate 0);
+    otherwise, after an order-3 failure, the A-stable order 2 (order 3 can
+    grow spuriously for poles hugging the imaginary axis), whichever estimate
+    is smaller. Returns (y, relative error estimate, route: "exact", "gl2" or "gl").
+    """
+    k = _exact_terms(g, _FALLBACK_MAX_DEGREE) if _exact_available() else None
+    if k is not None and k * t.shape[0] <= _AUTO_EXACT_FALLBACK:
+        return _exact_standard(g, t, m), 0.0, "exact"
+    if p > _DEFAULT_GL_ORDER:
+        y2, _d, est2, ok2 = _gl_refined(g, t, h, m, _DEFAULT_GL_ORDER)
+        if ok2 or est2 < est:
+            return y2, 0.0 if ok2 else est2, "gl2"
+    return y, est, "gl"
 
 
 def _exact_input(g: FOTF, t: FloatArray, h: float, u: FloatArray) -> FloatArray:
@@ -650,6 +684,7 @@ def _standard(
     y = np.zeros((ny, nu, n))
     dropped = False
     worst = 0.0
+    routes: list[str] = []
     with warnings.catch_warnings():
         if timepts is None or np.ndim(timepts) == 0:
             # our own grid: only a delay shorter than h is off the grid, and its
@@ -664,7 +699,13 @@ def _standard(
                     y[i, j], d, est, ok = _gl_refined(g, t, h, m, p)
                     dropped |= d
                     if not ok:
-                        worst = max(worst, est)
+                        yk, est, how = _auto_fallback(g, t, h, m, p, y[i, j], est)
+                        y[i, j] = yk
+                        routes.append(how)
+                        if est > 0.0:
+                            worst = max(worst, est)
+                    else:
+                        routes.append("gl")
                 else:
                     y[i, j], d = _gl_standard(g, t, h, m, p)
                     dropped |= d
@@ -684,6 +725,10 @@ def _standard(
             FocontrolWarning,
             stacklevel=3,
         )
+    if routes and all(r == "exact" for r in routes):
+        meth = "exact"  # the fallback solved every entry exactly
+    elif routes and all(r == "gl2" for r in routes):
+        p = _DEFAULT_GL_ORDER
     u = np.zeros((nu, nu, n))
     for j in range(nu):
         u[j, j] = 1.0 if m == 1 else 0.0
