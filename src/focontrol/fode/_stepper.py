@@ -557,20 +557,19 @@ def _implicit_scalar(
     except _StepFailure as exc:
         return _failed(prob, y, 0, exc)
     (off,) = offsets(np.array([f_prev]))
-    (near,) = memory.near_lists()
-    kern = near[0]
+    kern = _scaled_near(memory, [scale])[0][0]  # c k_d .. c k_1
     sv, g = float(scale[0]), float(gamma[0])
     newton = _ScalarNewton(prob, f, g, tol, max_iter)
-    solve = newton.solve
-    fsum, fmap, fmul = sum, map, mul
+    fsum, fmap, fmul, fabs = sum, map, mul, abs
+    # fun inlined (as in Problem.scalar_rhs) on the fast path below
+    fun, array, value = prob._fun, np.array, prob.scalar_value
     far, signal = memory.far, memory.signal
     first = y0 if store_y else f_prev
     f_old = f_prev
     for a in range(0, size, _BLOCK):
         b = min(a + _BLOCK, size)
         tl = t_all[a:b].tolist()
-        fl = far[a:b, 0, 0].tolist()
-        ol = off[a:b, 0].tolist()
+        pre = (off[a:b, 0] + sv * far[a:b, 0, 0]).tolist()  # O_n + c F_n
         cur: list[float] = []
         ys: list[float] = []
         d0 = 0
@@ -578,19 +577,42 @@ def _implicit_scalar(
             cur.append(first)
             ys.append(y0)
             d0 = 1
-        d = d0
+        slow = 0  # steps that went through newton.solve (it counts its own calls)
+        inv = newton.inv
         try:
-            for d in range(d0, b - a):
-                tn = tl[d]
-                rhs = ol[d] + sv * (fl[d] + fsum(fmap(fmul, kern[d], cur)))
+            for tn, p0, kd in zip(tl[d0:], pre[d0:], kern[d0:], strict=False):
+                rhs = p0 + fsum(fmap(fmul, kd, cur))
                 guess = rhs + g * (f_prev + (f_prev - f_old))
                 f_old = f_prev
-                yn, f_prev = solve(tn, rhs, guess, f(tn, guess))
+                out = fun(tn, array([guess]))
+                try:
+                    fg = out.item()
+                except (AttributeError, ValueError):  # not an array of one element
+                    fg = value(out)
+                if type(fg) is not float or fg - fg != 0.0:
+                    fg = value(out, fg)
+                # the first Newton update; accepted as newton.solve would accept it
+                dy = inv * (guess - rhs - g * fg)
+                yn = guess - dy
+                if fabs(dy) <= tol * (1.0 + fabs(yn)):
+                    out = fun(tn, array([yn]))
+                    try:
+                        f_prev = out.item()
+                    except (AttributeError, ValueError):
+                        f_prev = value(out)
+                    if type(f_prev) is not float or f_prev - f_prev != 0.0:
+                        f_prev = value(out, f_prev)
+                else:  # more updates, a refresh of the matrix, or none yet (inv nan)
+                    yn, f_prev = newton.solve(tn, rhs, guess, fg)
+                    inv = newton.inv
+                    slow += 1
                 ys.append(yn)
                 cur.append(yn if store_y else f_prev)
         except _StepFailure as exc:
+            prob.nfev += (len(ys) - d0) * 2 - slow + 1  # the failing step made a call
             y[a : a + len(ys), 0] = ys
-            return _failed(prob, y, a + d, exc)
+            return _failed(prob, y, a + len(ys), exc)
+        prob.nfev += (b - a - d0) * 2 - slow
         y[a:b, 0] = ys
         signal[a:b, 0] = cur
         memory.close_leaf(b)
