@@ -171,6 +171,15 @@ def _scaled_near(memory: _Memory, scales: list[FloatArray]) -> list[list[list[li
     ]
 
 
+def _stacked_near(memory: _Memory, scales: list[FloatArray]) -> list[list[list[float]]]:
+    """Scaled near-field kernels by step: ``out[d][r * n_cols + c] = [c k_d, ..., c k_1]``."""
+    near = _scaled_near(memory, scales)
+    return [
+        [near[c][r][d] for r in range(memory.n_ker) for c in range(memory.n_cols)]
+        for d in range(_BLOCK + 1)
+    ]
+
+
 def _by_step(memory: _Memory) -> list[list[list[list[float]]]]:
     """Near-field kernels ordered for the float path: ``out[r][d][c] = [k_d..k_1]``."""
     near = memory.near_lists()
@@ -184,14 +193,14 @@ def _pece_lists(
     prob: _Problem, memory: _Memory, offsets: Offsets, scales: list[FloatArray],
     gamma: FloatArray, mu: int,
 ) -> _Outcome:
-    # the per-component work goes through map() (C loops, no Python frames)
+    # the per-component work goes through map() (C loops, no Python frames); the
+    # predictor and corrector values of all components come from one map chain
     n, size = prob.n, prob.size
     f = prob.list_rhs()
     fun, value = prob._fun, prob.list_value
     array, ndarray, f64 = np.array, np.ndarray, np.dtype(np.float64)
     shape = (n,)
     fsum, fmap, fadd, fmul, lappend = sum, map, add, mul, list.append
-    muls = [mul] * n
     y = np.empty((size, n))
     y0 = prob.y0_cols().tolist()
     y[0] = y0
@@ -200,9 +209,10 @@ def _pece_lists(
         f0 = f(float(t_all[0]), y0)
     except _StepFailure as exc:
         return _failed(prob, y, 0, exc)
-    off_p, off_c = offsets(np.array(f0))
-    kp, kc = _by_step(memory)
-    sp, sc = scales[0].tolist(), scales[1].tolist()
+    pre_all = np.stack(offsets(np.array(f0)), axis=1)  # (N + 1, 2, n): O^(r)_n
+    scl = np.stack(scales)  # (2, n)
+    kern = _stacked_near(memory, scales)  # kern[d][r * n + c]
+    muls = [mul] * (2 * n)
     g = gamma.tolist()
     far, signal = memory.far, memory.signal
     monitor = _monitor(prob)
@@ -212,24 +222,20 @@ def _pece_lists(
     for a in range(0, size, _BLOCK):
         b = min(a + _BLOCK, size)
         tl = t_all[a:b].tolist()
-        fl = far[a:b].tolist()  # [d][r][c]
-        opl, ocl = off_p[a:b].tolist(), off_c[a:b].tolist()  # [d][c]
+        # O^(r)_n + c^(r) F^(r)_n as rows [r * n + c]
+        pre = (pre_all[a:b] + scl * far[a:b]).reshape(b - a, 2 * n).tolist()
         cur: list[list[float]] = [[] for _ in range(n)]
+        both = cur + cur  # the signal of component c for either kernel
         rows: list[list[float]] = []
         d0 = 0
         if a == 0:
             any(fmap(lappend, cur, f0))
             rows.append(y0)
             d0 = 1
-        d = d0
         try:
-            for d in range(d0, b - a):
-                tn = tl[d]
-                fd = fl[d]
-                near_p = fmap(fsum, fmap(fmap, muls, kp[d], cur))
-                yp = list(fmap(fadd, opl[d], fmap(fmul, sp, fmap(fadd, fd[0], near_p))))
-                near_c = fmap(fsum, fmap(fmap, muls, kc[d], cur))
-                base = list(fmap(fadd, ocl[d], fmap(fmul, sc, fmap(fadd, fd[1], near_c))))
+            for tn, p0, kd in zip(tl[d0:], pre[d0:], kern[d0:], strict=False):
+                vals = list(fmap(fadd, p0, fmap(fsum, fmap(fmap, muls, kd, both))))
+                yp, base = vals[:n], vals[n:]
                 out = fun(tn, array(yp))
                 if type(out) is ndarray and out.shape == shape and out.dtype is f64:
                     fp = out.tolist()
@@ -241,7 +247,8 @@ def _pece_lists(
                 yn = list(fmap(fadd, base, fmap(fmul, g, fp)))
                 for _ in range(mu - 1):
                     yn = list(fmap(fadd, base, fmap(fmul, g, f(tn, yn))))
-                if not _finite(yn):
+                total = fsum(yn)
+                if total - total != 0.0 and not _finite(yn):
                     raise _StepFailure("the solution is not finite")
                 out = fun(tn, array(yn))
                 if type(out) is ndarray and out.shape == shape and out.dtype is f64:
@@ -256,7 +263,7 @@ def _pece_lists(
         except _StepFailure as exc:
             prob.nfev += (len(rows) - d0) * 2 + 1  # the failing step made at least one call
             y[a : a + len(rows)] = rows
-            return _failed(prob, y, a + d, exc)
+            return _failed(prob, y, a + len(rows), exc)
         prob.nfev += (b - a - d0) * 2
         y[a:b] = rows
         signal[a:b] = np.array(cur).T
