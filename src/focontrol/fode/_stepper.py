@@ -641,20 +641,23 @@ def _implicit_lists(
     except _StepFailure as exc:
         return _failed(prob, y, 0, exc)
     (off,) = offsets(np.array(f_prev))
-    (kern,) = _by_step(memory)
-    sv = scale.tolist()
+    kern = _stacked_near(memory, [scale])  # kern[d][c] = [c k_d .. c k_1]
     g = gamma.tolist()
     newton = _ListNewton(prob, f, g, tol, max_iter)
     far, signal = memory.far, memory.signal
-    fsum, fmap, fadd, fmul, lappend = sum, map, add, mul, list.append
+    fsum, fmap, fadd, fsub, fmul, lappend = sum, map, add, sub, mul, list.append
+    fmax, fabs, frepeat = max, abs, repeat
+    # fun inlined (as in Problem.list_rhs) on the fast path below
+    fun, value = prob._fun, prob.list_value
+    array, ndarray, f64 = np.array, np.ndarray, np.dtype(np.float64)
+    shape = (n,)
     muls = [mul] * n
     first = y0 if store_y else f_prev
     f_old = f_prev
     for a in range(0, size, _BLOCK):
         b = min(a + _BLOCK, size)
         tl = t_all[a:b].tolist()
-        fl = far[a:b, 0].tolist()  # [d][c]
-        ol = off[a:b].tolist()  # [d][c]
+        pre = (off[a:b] + scale * far[a:b, 0]).tolist()  # [d][c]: O_n + c F_n
         cur: list[list[float]] = [[] for _ in range(n)]
         rows: list[list[float]] = []
         d0 = 0
@@ -662,21 +665,48 @@ def _implicit_lists(
             any(fmap(lappend, cur, first))
             rows.append(y0)
             d0 = 1
-        d = d0
+        slow = 0  # steps that went through newton.solve (it counts its own calls)
+        inv = newton.inv
         try:
-            for d in range(d0, b - a):
-                tn = tl[d]
-                near_d = fmap(fsum, fmap(fmap, muls, kern[d], cur))
-                rhs = list(fmap(fadd, ol[d], fmap(fmul, sv, fmap(fadd, fl[d], near_d))))
-                trend = fmap(fadd, f_prev, fmap(sub, f_prev, f_old))  # 2 f_{n-1} - f_{n-2}
+            for tn, p0, kd in zip(tl[d0:], pre[d0:], kern[d0:], strict=False):
+                rhs = list(fmap(fadd, p0, fmap(fsum, fmap(fmap, muls, kd, cur))))
+                trend = fmap(fadd, f_prev, fmap(fsub, f_prev, f_old))  # 2 f_{n-1} - f_{n-2}
                 guess = list(fmap(fadd, rhs, fmap(fmul, g, trend)))
                 f_old = f_prev
-                yn, f_prev = newton.solve(tn, rhs, guess, f(tn, guess))
+                out = fun(tn, array(guess))
+                if type(out) is ndarray and out.shape == shape and out.dtype is f64:
+                    fg = out.tolist()
+                    total = fsum(fg)
+                    if total - total != 0.0:
+                        fg = value(out)
+                else:
+                    fg = value(out)
+                if inv is not None:  # the first update, accepted as newton.solve would
+                    res = list(fmap(fsub, fmap(fsub, guess, rhs), fmap(fmul, g, fg)))
+                    dy = list(fmap(fsum, fmap(fmap, muls, inv, frepeat(res))))
+                    yn = list(fmap(fsub, guess, dy))
+                    if fmax(fmap(fabs, dy)) <= tol * (1.0 + fmax(fmap(fabs, yn))):
+                        out = fun(tn, array(yn))
+                        if type(out) is ndarray and out.shape == shape and out.dtype is f64:
+                            f_prev = out.tolist()
+                            total = fsum(f_prev)
+                            if total - total != 0.0:
+                                f_prev = value(out)
+                        else:
+                            f_prev = value(out)
+                        rows.append(yn)
+                        any(fmap(lappend, cur, yn if store_y else f_prev))
+                        continue
+                yn, f_prev = newton.solve(tn, rhs, guess, fg)
+                inv = newton.inv
+                slow += 1
                 rows.append(yn)
                 any(fmap(lappend, cur, yn if store_y else f_prev))  # cur[c].append(...)
         except _StepFailure as exc:
+            prob.nfev += (len(rows) - d0) * 2 - slow + 1  # the failing step made a call
             y[a : a + len(rows)] = rows
-            return _failed(prob, y, a + d, exc)
+            return _failed(prob, y, a + len(rows), exc)
+        prob.nfev += (b - a - d0) * 2 - slow
         y[a:b] = rows
         signal[a:b] = np.array(cur).T
         memory.close_leaf(b)
