@@ -215,6 +215,7 @@ def _pece_lists(
     muls = [mul] * (2 * n)
     g = gamma.tolist()
     far, signal = memory.far, memory.signal
+    y_flat = y.reshape(-1)  # a view
     monitor = _monitor(prob)
     yp: list[float] = y0
     fp: list[float] = f0
@@ -226,11 +227,11 @@ def _pece_lists(
         pre = (pre_all[a:b] + scl * far[a:b]).reshape(b - a, 2 * n).tolist()
         cur: list[list[float]] = [[] for _ in range(n)]
         both = cur + cur  # the signal of component c for either kernel
-        rows: list[list[float]] = []
+        rows: list[float] = []  # y_n of the leaf, flat
         d0 = 0
         if a == 0:
             any(fmap(lappend, cur, f0))
-            rows.append(y0)
+            rows.extend(y0)
             d0 = 1
         try:
             for tn, p0, kd in zip(tl[d0:], pre[d0:], kern[d0:], strict=False):
@@ -258,17 +259,18 @@ def _pece_lists(
                         fn = value(out)
                 else:
                     fn = value(out)
-                rows.append(yn)
+                rows.extend(yn)
                 any(fmap(lappend, cur, fn))  # cur[c].append(fn[c]) for every c
         except _StepFailure as exc:
-            prob.nfev += (len(rows) - d0) * 2 + 1  # the failing step made at least one call
-            y[a : a + len(rows)] = rows
-            return _failed(prob, y, a + len(rows), exc)
+            done = len(rows) // n
+            prob.nfev += (done - d0) * 2 + 1  # the failing step made at least one call
+            y_flat[a * n : (a + done) * n] = rows
+            return _failed(prob, y, a + done, exc)
         prob.nfev += (b - a - d0) * 2
-        y[a:b] = rows
+        y_flat[a * n : b * n] = rows
         signal[a:b] = np.array(cur).T
         memory.close_leaf(b)
-        if monitor.leaf(float(np.max(np.abs(y[a:b])))):
+        if monitor.leaf(max(fmap(abs, rows))):
             msg = monitor.verdict(np.array(yp), np.array(yn), np.array(fp), np.array(fn))
             if msg is not None:
                 return _stop(prob, y, b - 1, msg)
@@ -654,16 +656,17 @@ def _implicit_lists(
     muls = [mul] * n
     first = y0 if store_y else f_prev
     f_old = f_prev
+    y_flat = y.reshape(-1)  # a view
     for a in range(0, size, _BLOCK):
         b = min(a + _BLOCK, size)
         tl = t_all[a:b].tolist()
         pre = (off[a:b] + scale * far[a:b, 0]).tolist()  # [d][c]: O_n + c F_n
         cur: list[list[float]] = [[] for _ in range(n)]
-        rows: list[list[float]] = []
+        rows: list[float] = []  # y_n of the leaf, flat
         d0 = 0
         if a == 0:
             any(fmap(lappend, cur, first))
-            rows.append(y0)
+            rows.extend(y0)
             d0 = 1
         slow = 0  # steps that went through newton.solve (it counts its own calls)
         inv = newton.inv
@@ -694,20 +697,21 @@ def _implicit_lists(
                                 f_prev = value(out)
                         else:
                             f_prev = value(out)
-                        rows.append(yn)
+                        rows.extend(yn)
                         any(fmap(lappend, cur, yn if store_y else f_prev))
                         continue
                 yn, f_prev = newton.solve(tn, rhs, guess, fg)
                 inv = newton.inv
                 slow += 1
-                rows.append(yn)
+                rows.extend(yn)
                 any(fmap(lappend, cur, yn if store_y else f_prev))  # cur[c].append(...)
         except _StepFailure as exc:
-            prob.nfev += (len(rows) - d0) * 2 - slow + 1  # the failing step made a call
-            y[a : a + len(rows)] = rows
-            return _failed(prob, y, a + len(rows), exc)
+            done = len(rows) // n
+            prob.nfev += (done - d0) * 2 - slow + 1  # the failing step made a call
+            y_flat[a * n : (a + done) * n] = rows
+            return _failed(prob, y, a + done, exc)
         prob.nfev += (b - a - d0) * 2 - slow
-        y[a:b] = rows
+        y_flat[a * n : b * n] = rows
         signal[a:b] = np.array(cur).T
         memory.close_leaf(b)
     return _Outcome(y.T.copy(), True, _DONE)
