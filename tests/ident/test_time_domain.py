@@ -148,6 +148,11 @@ def test_select_model_by_aic_bic() -> None:
         select_model(fits, criterion="hqc")
     with pytest.raises(ValueError, match="at least one"):
         select_model({})
+    # a list is named by position (it raised AttributeError: no attribute 'items')
+    sel = select_model([fits["foipdt"], fits["fofopdt"]])
+    assert sel.best == "1" and sel.result is fits["fofopdt"]
+    with pytest.raises(TypeError, match="results must be a mapping"):
+        select_model(fits["fofopdt"])
 
 
 def test_bad_input() -> None:
@@ -156,6 +161,11 @@ def test_bad_input() -> None:
         fit_fotf_time(t, u, y, structure="K/(T s^a + 1)")
     with pytest.raises(ValueError, match="same length"):
         fit_fotf_time(t, u[:-1], y)
+    # u and y swapped (MATLAB's iddata order is y, u): a step 'output' is constant
+    with pytest.raises(ValueError, match=r"y \(the output\) is constant .* \(t, u, y\)"):
+        fit_fotf_time(t, y, u)
+    with pytest.raises(ValueError, match=r"u \(the input\) is constant"):
+        fit_fotf_time(t, 0 * u, y)
     with pytest.raises(ValueError, match="unknown parameter 'Z'"):
         fit_fotf_time(t, u, y, p0={"Z": 1.0})
     with pytest.raises(ValueError, match="initial"):

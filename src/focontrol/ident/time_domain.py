@@ -286,6 +286,7 @@ def fit_fotf_time(
     ------
     ValueError
         If ``t`` is not a uniform grid from 0, ``u``/``y`` differ in length,
+        ``y`` is constant or ``u`` is identically zero,
         there are no more samples than parameters, ``structure`` is unknown,
         ``p0``/``bounds`` name unknown parameters, or an option is out of
         range.
@@ -349,6 +350,12 @@ def fit_fotf_time(
     npar = int(np.count_nonzero(free))
     if tt.size <= npar:
         raise ValueError(f"too few samples: {tt.size} for {npar} free parameters")
+    if np.ptp(yy) == 0.0 or not np.any(uu):
+        what = "y (the output)" if np.ptp(yy) == 0.0 else "u (the input)"
+        raise ValueError(
+            f"{what} is constant ({yy[0] if np.ptp(yy) == 0.0 else 0.0:g}): there is nothing "
+            "to identify; the arguments are (t, u, y), input before output"
+        )
     sim = simulate_parts if simulator is None else simulator
     nbase = len(prob.names)
 
@@ -456,15 +463,20 @@ class ModelSelection:
         return self.results[self.best]
 
 
-def select_model(results: Mapping[str, IdentResult], *, criterion: str = "bic") -> ModelSelection:
+def select_model(
+    results: Mapping[str, IdentResult] | list[IdentResult] | tuple[IdentResult, ...],
+    *,
+    criterion: str = "bic",
+) -> ModelSelection:
     """Select a structure or order by AIC or BIC over a user-given set of fits.
 
     Parameters
     ----------
-    results : mapping of str to IdentResult
+    results : mapping of str to IdentResult, or a sequence of IdentResult
         Fits of the same data (same residual count N), e.g.
         ``{s: fit_fotf_time(t, u, y, structure=s) for s in ("fofopdt", "fotwopole")}``
-        or frequency fits at several (n, m).
+        or frequency fits at several (n, m); the fits of a list are named
+        "0", "1", ... by position.
     criterion : {"aic", "bic"}, default "bic"
         AIC = N ln(RSS/N) + 2p, BIC = N ln(RSS/N) + p ln N (Gaussian errors
         of unknown variance; p the number of estimated parameters).
@@ -480,7 +492,8 @@ def select_model(results: Mapping[str, IdentResult], *, criterion: str = "bic") 
         If ``results`` is empty, the fits have different residual counts,
         none succeeded, or ``criterion`` is unknown.
     TypeError
-        If a value is not an IdentResult.
+        If ``results`` is neither a mapping nor a list, or a value is not an
+        IdentResult.
 
     Notes
     -----
@@ -492,6 +505,13 @@ def select_model(results: Mapping[str, IdentResult], *, criterion: str = "bic") 
     Selection and Multimodel Inference*, Springer (2002), §2.
     """
     crit = check_option("criterion", criterion, ("aic", "bic"))
+    if isinstance(results, (list, tuple)):
+        results = {str(i): v for i, v in enumerate(results)}  # named by position
+    if not isinstance(results, Mapping):
+        raise TypeError(
+            "results must be a mapping of names to IdentResult (or a list of them), "
+            f"got {type(results).__name__}"
+        )
     if not results:
         raise ValueError("results must contain at least one fit")
     for k, v in results.items():
