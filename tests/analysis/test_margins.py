@@ -354,3 +354,19 @@ def test_dense_search_past_its_linear_grid_lists_no_phase_zero_points(
     h = g(1j * w180)
     # phase -180 deg up to the rounding of w T (eps w T <= 2e-11 rad here)
     np.testing.assert_allclose(np.abs(np.angle(h)), math.pi, rtol=0, atol=1e-9)
+
+
+def test_stability_margins_warns_where_the_delay_phase_is_unresolved() -> None:
+    """|L0| = 3|1 + (jw)^0.98|/|jw + 2| falls through 1 only near 7e23 rad/s.
+
+    There w T ~ 7e22 rad: double precision has no phase left. The search
+    stops where w T = 1e13 (at 1e14 rad/s) with an AccuracyWarning; the
+    selected phase crossover is a -180 deg one next to that frequency.
+    """
+    L = foc.fotf("3(s^0.98+1)/(s+2)*exp(-0.1s)")
+    with pytest.warns(foc.AccuracyWarning, match="does not resolve the phase"):
+        gm, _, _, wpc, _, _ = foc.stability_margins(L)
+    assert 1e14 - 2 * math.pi / 0.1 < wpc <= 1e14
+    h = L(1j * wpc)
+    assert h.real < 0 and abs(h.imag / h) < 1e-2  # eps w T = 2e-3 rad
+    assert gm == pytest.approx(1 / abs(h), rel=1e-14)

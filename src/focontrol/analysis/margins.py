@@ -17,10 +17,12 @@ method to ~1e-12.
 from __future__ import annotations
 
 import math
+import warnings
 from typing import Any
 
 import numpy as np
 
+from .._errors import AccuracyWarning
 from .._typing import ComplexArray, FloatArray
 from .._validation import check_real
 from ..lti._causality import advanced_loop_reason, noncausal_reason
@@ -142,8 +144,9 @@ def _gain_crossings(g: FOTF, w: FloatArray, H: ComplexArray) -> FloatArray:
 #: the next pass searches up to the full ``hi`` directly.
 _MAX_GROWTH = 64_000.0
 
-#: Largest w T where a delay period is resolved by the floating-point
-#: frequencies (the ulp of w T is then 2e-3 rad) for the per-period tail.
+#: Largest w T where the phase of a delayed loop is resolved in double
+#: precision (the ulp of w T is then 2e-3 rad); beyond, no crossover is
+#: searched and stability_margins warns if one could be selected there.
 _RESOLVED_WT = 1e13
 
 #: Safety factor on the sampled sup of |R(j w)| (the samples resolve the
@@ -205,6 +208,8 @@ def _crossings_io_delay(
 
     T = g.delay
     slow: Any = None
+    w_res = _RESOLVED_WT / T
+    unresolved = False
     w_end = min(hi, max(1000.0 / T, 10.0 * lo))
     while True:
         w180, _, wstab = _crossings_on(g, lo, w_end, gain=False)
@@ -229,15 +234,32 @@ def _crossings_io_delay(
         # (w_end, w_cut] that can be selected are predicted, not searched
         if slow is None:
             slow = slow_cells(r, wr, T)
-        tail = _slow_tail(g, r, wr, slow, wc, w_end, w_cut)
+        tail = _slow_tail(g, r, wr, slow, wc, w_end, min(w_cut, w_res))
         if tail is not None:
             w180 = np.r_[w180, _above(tail[0], epsw, True)]
             wstab = np.r_[wstab, _above(tail[1], epsw)]
+            unresolved = w_cut > w_res
             break
         # next window: where the envelope drops below the target (x4 at
         # least); past 64000/T, search the whole range at once
         w_next = max(4.0 * w_end, w_cut)
         w_end = min(hi, w_next) if w_next * T <= _MAX_GROWTH else hi
+    far_gain = bool(np.any(wc > w_res))
+    if unresolved or far_gain:
+        what = []
+        if unresolved:
+            what.append(
+                "phase crossovers were searched up to there only (|L| allows a "
+                "better-selected one beyond)"
+            )
+        if far_gain:
+            what.append("the phase margin at a gain crossover beyond is not resolved")
+        warnings.warn(
+            f"the delay phase w T of {g!r} reaches {_RESOLVED_WT:.0e} rad at {w_res:.3g} "
+            f"rad/s, beyond which double precision does not resolve the phase: " + "; ".join(what),
+            AccuracyWarning,
+            stacklevel=4,
+        )
     return w180, _above(wc, epsw), wstab
 
 
@@ -256,13 +278,7 @@ def _slow_tail(
     i1 = int(np.searchsorted(wr, w_b, side="left"))
     if w_b <= w_a:
         return np.zeros(0), np.zeros(0)
-    if (
-        w_b * g.delay > _RESOLVED_WT
-        or wr.size < 2
-        or wr[0] > w_a
-        or i1 >= wr.size
-        or not np.all(slow[i0:i1])
-    ):
+    if wr.size < 2 or wr[0] > w_a or i1 >= wr.size or not np.all(slow[i0:i1]):
         return None
     dR = _derivative_fn(r)
 
@@ -338,6 +354,13 @@ def stability_margins(sys: Any, returnall: bool = False, epsw: float = 0.0) -> t
         delay (D + N exp(-tau s) of advanced type: unstable for every gain),
         where margins are not defined. An improper loop without delay (e.g.
         a PD controller times s^-0.5) is analysed normally.
+
+    Warns
+    -----
+    AccuracyWarning
+        If a delayed loop (delay T) could have a selectable phase crossover
+        or has a gain crossover above 1e13/T rad/s, where the double-precision
+        delay phase w T is no longer resolved (crossovers are searched below).
 
     Notes
     -----
