@@ -161,9 +161,11 @@ class _Memory:
             return prod[:n_tgt]
         size = 2 * length
         spec = self._spectra(g, length)  # (n_ker, L + 1)
-        sig = sfft.rfft(block, n=size, axis=0)  # (L + 1, cols)
-        circ = sfft.irfft(spec[:, :, None] * sig[None], n=size, axis=1)
-        out: FloatArray = np.moveaxis(circ[:, length - 1 : length - 1 + n_tgt], 0, 1).copy()
+        # transforms along the last (contiguous) axis: 2-3x faster than along
+        # axis 0 for several columns
+        sig = sfft.rfft(block.T, n=size, axis=-1)  # (cols, L + 1)
+        circ = sfft.irfft(spec[:, None, :] * sig[None], n=size, axis=-1)  # (n_ker, cols, 2L)
+        out: FloatArray = circ[:, :, length - 1 : length - 1 + n_tgt].transpose(2, 0, 1).copy()
         head = (self._head(g) @ block[length - _HEAD :]).reshape(_HEAD, self.n_ker, -1)
         h = min(_HEAD, n_tgt)
         out[:h] += head[:h]
@@ -177,16 +179,17 @@ class _Memory:
         length = _BLOCK * (q & -q)
         n_tgt = min(length, self.size - m)
         src = self.signal[m - length : m]
-        if length <= _DENSE and len(self._groups) == 1:
-            # the frequent small squares (every leaf end): rows of the targets only
-            idx = self._groups[0][0]
+        if length <= _DENSE and isinstance(self._groups[0][0], slice):
+            # the frequent small squares (every leaf end) of one kernel group: the
+            # rows of the targets only; 2-3 columns one by one (BLAS's matrix
+            # product is 2x slower there than two matrix-vector products)
             rows = self._toeplitz(0, length)[: n_tgt * self.n_ker]
-            if isinstance(idx, slice):
-                self._far_rows[m * self.n_ker : (m + n_tgt) * self.n_ker] += rows.dot(src)
+            tgt = self._far_rows[m * self.n_ker : (m + n_tgt) * self.n_ker]
+            if 1 < self.n_cols <= 3 and length >= 128:
+                for c in range(self.n_cols):
+                    tgt[:, c] += rows.dot(src[:, c])
             else:
-                self._far_rows[m * self.n_ker : (m + n_tgt) * self.n_ker, idx] += (
-                    rows.dot(src[:, idx])
-                )
+                tgt += rows.dot(src)
             return
         for g, (idx, _ker) in enumerate(self._groups):
             if isinstance(idx, slice):
