@@ -94,6 +94,31 @@ def test_scalar_implicit_step_reuses_the_newton_iterates() -> None:
     assert fine.success and fine.nfev <= 2 * 10_000 + 5
 
 
+def test_implicit_guess_extrapolates_f() -> None:
+    # Newton starts from f extrapolated over two steps: on a fine grid a system
+    # takes 2 calls per step and lands closer to the converged step equation
+    def fun(t: float, y: np.ndarray) -> np.ndarray:
+        return np.array([y[1], -y[0] + (1.0 - y[0] ** 2) * y[1]])
+
+    res = solve_fode(fun, (0.0, 1.0), [2.0, 0.0], 0.8, h=1e-4, method="pi-trapz")
+    tight = solve_fode(fun, (0.0, 1.0), [2.0, 0.0], 0.8, h=1e-4, method=PITrapz(tol=1e-15))
+    assert res.success and res.nfev <= 2.1 * 10_000  # a few steps take 3
+    np.testing.assert_allclose(res.y, tight.y, rtol=0, atol=1e-13)
+
+
+@pytest.mark.parametrize("n", [1, 2])
+def test_failure_in_a_later_leaf_keeps_the_steps_before(n: int) -> None:
+    def fun(t: float, y: np.ndarray) -> np.ndarray:
+        return -y if t < 0.37 - 1e-9 else np.full(n, np.nan)
+
+    for method in ["pece", "pi-trapz", "gl", "l1"]:
+        res = solve_fode(fun, (0.0, 1.0), np.ones(n), 0.5, h=0.01, method=method)
+        ref = solve_fode(lambda t, y: -y, (0.0, 0.36), np.ones(n), 0.5, h=0.01, method=method)
+        assert not res.success and "step 37" in res.message and "non-finite" in res.message
+        assert res.y.shape == (n, 37) and res.nfev >= ref.nfev
+        np.testing.assert_allclose(res.y, ref.y, rtol=0, atol=1e-14)
+
+
 @pytest.mark.parametrize("method", ["pece", "pi-trapz", "gl", "l1"])
 def test_float_path_matches_array_path(method: str) -> None:
     # n <= 8 steps on Python floats, an ensemble of one member on arrays

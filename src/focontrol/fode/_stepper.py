@@ -8,14 +8,18 @@ signal s (f values, or y values for L1) and a value
 
 (``offsets`` O, ``scales`` c; e.g. the Taylor term plus h^alpha times the
 memory). PECE predicts with kernel 0 and corrects with kernel 1; the implicit
-methods solve y_n = v_n + gamma f(t_n, y_n) by simplified Newton.
+methods solve y_n = v_n + gamma f(t_n, y_n) by simplified Newton from f
+extrapolated linearly over the last two steps, which on a fine grid meets the
+tolerance at the first update: two calls of f per step.
 
 The far field of the sums comes in blocks from :class:`._history._Memory`;
 per step only the user's f, a dot product over the current leaf (fewer than
-``_BLOCK`` terms) and the Newton update remain. Small systems (n <= 8, no
-ensemble) run that per-step path on Python floats, which avoids numpy's call
-overhead on tiny arrays (about 1 us per operation); ensembles (``vectorized``)
-and larger systems run it on arrays of shape (n, k).
+``_BLOCK`` terms) and the Newton update remain; the offsets, scales and far
+field are combined once per leaf in numpy, and the near-field kernels carry
+the scale. Small systems (n <= 8, no ensemble) run that per-step path on
+Python floats, which avoids numpy's call overhead on tiny arrays (about 1 us
+per operation), with fun and the first Newton update inlined; ensembles
+(``vectorized``) and larger systems run it on arrays of shape (n, k).
 """
 
 from __future__ import annotations
