@@ -81,3 +81,20 @@ def test_model_scales_from_the_frequency_response() -> None:
     assert 20.0 <= sc.slow <= 60.0  # 7 / 0.2 = 35
     non_comm = foc.fotf("1/(s^1.41421356 + s^0.5 + 1)")
     assert math.isfinite(model_scales(non_comm).slow)
+
+
+def test_non_commensurate_horizon_follows_the_principal_sheet_poles() -> None:
+    """A FOPID loop with mu = 0.8137 (no small lambda-degree) and poles -0.0023 +- 1.64j:
+    the horizon came from |G(j w)| alone (200 s, the response still at 0.72); it now
+    follows the slowest principal-sheet pole, 7/|Re p|, as for commensurate models."""
+    G = foc.fotf("1/(0.8s^2.2+0.5s^0.9+1)")
+    T = foc.feedback(foc.fopid(1, 0.5, 0.2, 0.9, 0.8137) * G)
+    poles = foc.stability(T).poles  # principal-sheet route: an independent root finder call
+    slowest = float(np.min(np.abs(poles.real)))
+    assert slowest < 0.01
+    sc = model_scales(T)
+    assert sc.slow == pytest.approx(7.0 / slowest, rel=1e-9)
+    assert sc.omega == pytest.approx(float(np.max(np.abs(poles.imag))), rel=1e-9)
+    t = default_grid([[T]], None, 2)
+    assert t[-1] == pytest.approx(7.0 / slowest, rel=1e-9)
+    assert 2 * np.pi / (sc.omega * t[1]) >= 24.9  # 25 samples per period fit under the cap

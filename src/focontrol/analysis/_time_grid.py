@@ -8,7 +8,9 @@ default grids). Poles come from the commensurate lambda-polynomial when its
 degree is small enough for ``numpy.roots``; otherwise (non-commensurate
 orders, loop delays, very fine base orders) the scales are read off the
 frequency response: the band where |G(j w)| changes, and the frequency and
-half-power width of a resonance peak.
+half-power width of a resonance peak; for a delay-free denominator the
+principal-sheet poles (:func:`focontrol.lti.sheet_roots`) are added, so a
+pole next to the imaginary axis sets the horizon whatever the orders.
 
 The grid never has more than ``MAX_DEFAULT_N`` samples: a delay is made a
 multiple of the step only when that keeps the sample count under the cap
@@ -25,9 +27,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._errors import AccuracyWarning
+from .._errors import AccuracyWarning, NumericalError
 from .._typing import FloatArray
-from ..lti import FOTF, principal_sheet_roots
+from ..lti import FOTF, principal_sheet_roots, sheet_roots
 
 #: Default number of samples and the cap of the default grid.
 DEFAULT_N = 1001
@@ -38,6 +40,8 @@ PTS_PER_CYCLE = 25
 _LIGHT_DAMPING = 0.5
 #: Largest lambda-degree whose roots are computed (numpy.roots is O(d^3)).
 _MAX_ROOT_DEGREE = 200
+#: Largest number of principal-sheet poles located for a grid without lambda-roots.
+_MAX_GRID_SHEET_ROOTS = 500
 
 
 @dataclass(frozen=True)
@@ -129,10 +133,44 @@ def _frequency_scales(g: FOTF) -> Scales:
     return Scales(slow, fast, omega)
 
 
+def _sheet_scales(g: FOTF) -> Scales | None:
+    """Scales from the principal-sheet poles of any delay-free denominator, or None.
+
+    The poles come from :func:`focontrol.lti.sheet_roots` (no common base
+    order needed, cost independent of the lambda-degree); without a
+    lambda-polynomial the algebraic tail is left to the frequency scales.
+    """
+    if g.den.delays.size and np.any(g.den.delays != 0.0):
+        return None
+    try:
+        poles = sheet_roots(g.den, max_roots=_MAX_GRID_SHEET_ROOTS)
+    except (NumericalError, ValueError):
+        return None
+    poles = poles[np.abs(poles) > 0]
+    if poles.size == 0:
+        return None
+    slow, omega = 0.0, 0.0
+    for s in poles:
+        if abs(s.real) > 1e-6 * abs(s):
+            slow = max(slow, (7.0 if s.real < 0 else 5.0) / abs(s.real))
+        else:
+            slow = max(slow, 20.0 * math.pi / max(abs(s.imag), 1e-300))
+        if abs(s.real) < _LIGHT_DAMPING * abs(s):
+            omega = max(omega, abs(s.imag))
+    return Scales(slow, float(1.0 / np.max(np.abs(poles))), omega)
+
+
 def model_scales(g: FOTF) -> Scales:
-    """Scales of one FOTF: from its poles when cheap, else from |G(j w)|."""
+    """Scales of one FOTF: from its poles when cheap, else from |G(j w)| and the
+    principal-sheet poles (the slower horizon, the finer step)."""
     sc = _pole_scales(g)
-    return sc if sc is not None else _frequency_scales(g)
+    if sc is not None:
+        return sc
+    fs = _frequency_scales(g)
+    ss = _sheet_scales(g)
+    if ss is None:
+        return fs
+    return Scales(max(fs.slow, ss.slow), min(fs.fast, ss.fast), max(fs.omega, ss.omega))
 
 
 def default_grid(tfs: list[list[FOTF]], tfinal: float | None, stacklevel: int) -> FloatArray:
