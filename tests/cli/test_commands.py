@@ -167,6 +167,7 @@ def test_approx_discretize_codegen_equal_library(runs) -> None:
     _close(out["b"], f.b)
     _close(out["a"], f.a)
     assert out["stable"] == f.is_stable() and out["dt"] == 0.01
+    assert out["accurate_band"] == pytest.approx(list(f.accurate_band(0.1)), rel=1e-12)
     out = json.loads(_ok(runs, "codegen").stdout)
     code = foc.to_c(foc.discretize(foc.fotf("s^0.5"), 0.01, method="sts", N=8), "half")
     d = runs[1]

@@ -159,7 +159,14 @@ def filter_json(filt: Any) -> dict[str, Any]:
         "a": np.asarray(filt.a),
         "stable": bool(filt.is_stable()),
         "max_pole_modulus": _max_pole(filt),
+        "accurate_band": _band(filt),
     }
+
+
+def _band(filt: Any) -> list[float] | None:
+    """[w_lo, w_hi] (rad/s) where the filter is within 10 % of its continuous target."""
+    band = filt.accurate_band(0.1)
+    return None if band is None else [float(band[0]), float(band[1])]
 
 
 def _max_pole(filt: Any) -> float:
@@ -212,4 +219,9 @@ def _run_discretize(args: argparse.Namespace) -> int:
         print(_coefs("b", filt.b))
         print(_coefs("a", filt.a))
         print(f"stable: {filt.is_stable()} (largest pole modulus {_max_pole(filt):.10g})")
+        band = _band(filt)
+        if band is None:
+            print("accurate band: none (the error exceeds 10 % at every frequency)")
+        else:
+            print(f"accurate to 10 % on [{band[0]:.4g}, {band[1]:.4g}] rad/s")
     return 0
