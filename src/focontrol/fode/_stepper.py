@@ -106,7 +106,7 @@ def _pece_scalar(
     far, signal = memory.far, memory.signal
     monitor = _monitor(prob)
     # fun inlined (as in Problem.scalar_rhs): this loop is the hot path of n = 1
-    fun, array, value = prob._fun, np.array, prob.scalar_value
+    fun, empty, value = prob._fun, np.empty, prob.scalar_value
     fsum, fmap, fmul = sum, map, mul
     yp = fp = yn = fn = 0.0
     for a in range(0, size, _BLOCK):
@@ -127,7 +127,9 @@ def _pece_scalar(
             ):
                 yp = p0 + fsum(fmap(fmul, kpd, cur))
                 base = c0 + fsum(fmap(fmul, kcd, cur))
-                out = fun(tn, array([yp]))
+                arg = empty(1)  # a fresh array for fun (faster than array([yp]))
+                arg[0] = yp
+                out = fun(tn, arg)
                 try:
                     fp = out.item()
                 except (AttributeError, ValueError):  # not an array of one element
@@ -140,7 +142,9 @@ def _pece_scalar(
                         yn = base + g * f(tn, yn)
                 if yn - yn != 0.0:
                     raise _StepFailure("the solution is not finite")
-                out = fun(tn, array([yn]))
+                arg = empty(1)
+                arg[0] = yn
+                out = fun(tn, arg)
                 try:
                     fn = out.item()
                 except (AttributeError, ValueError):
@@ -575,7 +579,7 @@ def _implicit_scalar(
     newton = _ScalarNewton(prob, f, g, tol, max_iter)
     fsum, fmap, fmul, fabs = sum, map, mul, abs
     # fun inlined (as in Problem.scalar_rhs) on the fast path below
-    fun, array, value = prob._fun, np.array, prob.scalar_value
+    fun, empty, value = prob._fun, np.empty, prob.scalar_value
     far, signal = memory.far, memory.signal
     first = y0 if store_y else f_prev
     f_old = f_prev
@@ -597,7 +601,9 @@ def _implicit_scalar(
                 rhs = p0 + fsum(fmap(fmul, kd, cur))
                 guess = rhs + g * (f_prev + (f_prev - f_old))
                 f_old = f_prev
-                out = fun(tn, array([guess]))
+                arg = empty(1)  # a fresh array for fun (faster than array([guess]))
+                arg[0] = guess
+                out = fun(tn, arg)
                 try:
                     fg = out.item()
                 except (AttributeError, ValueError):  # not an array of one element
@@ -608,7 +614,9 @@ def _implicit_scalar(
                 dy = inv * (guess - rhs - g * fg)
                 yn = guess - dy
                 if fabs(dy) <= tol * (1.0 + fabs(yn)):
-                    out = fun(tn, array([yn]))
+                    arg = empty(1)
+                    arg[0] = yn
+                    out = fun(tn, arg)
                     try:
                         f_prev = out.item()
                     except (AttributeError, ValueError):
