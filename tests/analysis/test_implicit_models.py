@@ -78,10 +78,41 @@ def test_closed_loop_step_response_matches_the_rational_reference() -> None:
         r = foc.step_response(foc.feedback(k * LEAD * G), t)
         ref = foc.step_response(foc.feedback(k * LEAD_FOTF * G), t, method="exact")
         np.testing.assert_allclose(r.outputs, ref.outputs, rtol=0, atol=1e-11)
-    # poles -0.46 +- 1.13j seen up to t = 15 lie outside the fixed Talbot contour: the
-    # inversion says so instead of returning wrong values silently
+    # poles -0.46 +- 1.13j seen up to t = 15 lie outside the fixed Talbot contour (it
+    # warned "not reliable"): those times come from the convolution quadrature
+    t = np.linspace(0.0, 15.0, 61)
+    r = foc.step_response(foc.feedback(3.0 * LEAD * G), t)
+    ref = foc.step_response(foc.feedback(3.0 * LEAD_FOTF * G), t, method="exact")
+    np.testing.assert_allclose(r.outputs, ref.outputs, rtol=0, atol=3e-6)
+    r = foc.impulse_response(foc.feedback(3.0 * LEAD * G), t)
+    ref = foc.impulse_response(foc.feedback(3.0 * LEAD_FOTF * G), t[1:], method="exact")
+    np.testing.assert_allclose(r.outputs[1:], ref.outputs, rtol=0, atol=3e-6)
+
+
+def test_book_fo_lead_loop_step_response_by_convolution_quadrature() -> None:
+    """The Book §8.3 design (alpha = 0.5, wc = 10, pm = 50): every Talbot value past
+    t ~ 0.2 was 'not reliable'. The default 1001 samples to 5 s against the same
+    response on a 4x finer grid (the quadrature is O(h^2); both far below 1e-3), and
+    against Talbot where the contour holds the poles (t <= 0.05)."""
+    plant = foc.fotf("2/(s(0.5s+1))")
+    C = foc.tune_follc(plant, Kss=20, wc=10, pm=50, alpha=0.5).controller
+    T = foc.feedback(C * plant)
+    r = foc.step_response(T, 5.0)
+    assert r.outputs[-1] == pytest.approx(1.0, abs=1e-5)
+    fine = foc.step_response(T, np.linspace(0.0, 5.0, 4001)).outputs[::4]
+    np.testing.assert_allclose(r.outputs, fine, rtol=0, atol=5e-6)
+    from focontrol.ident import talbot
+
+    early = np.linspace(0.001, 0.05, 11)  # the contour holds the poles at these times
+    ref = talbot.talbot_inverse(lambda s: T(s) / s, early, 20)
+    np.testing.assert_allclose(foc.step_response(T, early).outputs, ref, rtol=0, atol=1e-10)
+
+
+def test_undamped_implicit_model_over_many_periods_warns() -> None:
+    """An undamped mode at 10 rad/s over 1600 periods: out of reach of both methods."""
+    G2 = ImplicitTF(lambda s: 100.0 / (s**2 + 1e-6 * s + 100.0), "100/(s^2 + 1e-6 s + 100)")
     with pytest.warns(foc.AccuracyWarning, match="not reliable"):
-        foc.step_response(foc.feedback(3.0 * LEAD * G), np.linspace(0.0, 15.0, 61))
+        G2.step_response(np.linspace(0.0, 1000.0, 101))
 
 
 @pytest.mark.parametrize("k", [0.5, 3.0, 5.9, 6.1, 20.0])

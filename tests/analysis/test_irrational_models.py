@@ -191,10 +191,18 @@ def test_time_response_of_implicit_model_rejects_bad_arguments() -> None:
         foc.step_response(G, [1.0, 0.5])
 
 
-def test_step_response_of_lightly_damped_implicit_model_warns() -> None:
+def test_step_response_of_lightly_damped_implicit_model() -> None:
+    """Poles -0.005 +- 20j: outside the Talbot contour past t ~ 0.8 (where both node
+    counts agree on a wrong value: it once warned, or not at all). The convolution
+    quadrature there matches the exact response over 64 periods; over 640 periods
+    it cannot, and says so."""
     G = ImplicitTF(lambda s: 1.0 / (s**2 + 0.01 * s + 400.0), "resonance")
+    t = np.linspace(0.0, 20.0, 21)
+    ref = foc.step_response(foc.fotf("1/(s^2 + 0.01s + 400)"), t, method="exact").outputs
+    got = foc.step_response(G, t).outputs
+    np.testing.assert_allclose(got, ref, rtol=0, atol=5e-5 * np.max(np.abs(ref)))
     with pytest.warns(foc.AccuracyWarning, match="Talbot"):
-        foc.step_response(G, np.linspace(0.0, 20.0, 21))
+        foc.step_response(G, np.linspace(0.0, 200.0, 21))
 
 
 @pytest.mark.parametrize("k", [0.5, 3.0])

@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -88,8 +89,8 @@ def _pole_scales(g: FOTF) -> Scales | None:
     return Scales(float(max(slow)), float(1.0 / np.max(rates)), omega)
 
 
-def _frequency_scales(g: FOTF) -> Scales:
-    """Scales read off |G(j w)| on a log grid (any model, O(grid)).
+def _frequency_scales(g: Any) -> Scales:
+    """Scales read off |G(j w)| on a log grid (any model evaluated as g(s), O(grid)).
 
     fast: 1/w above which |G| stays 3 dB below its peak (a low-pass
     model), else above which its log-log slope stays within 0.05 of the

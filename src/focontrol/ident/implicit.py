@@ -9,7 +9,9 @@ scalars (``* / + -``), plotted (``to_frd`` for python-control's plots,
 ``bode_plot``), fitted or approximated by a commensurate FOTF
 (:meth:`ImplicitTF.fit`, :func:`focontrol.ident.fit_fotf_frequency`), and
 has step and impulse responses by numerical Laplace inversion (fixed
-Talbot contour, :mod:`focontrol.ident.talbot`).
+Talbot contour, :mod:`focontrol.ident.talbot`, and Lubich's convolution
+quadrature, :mod:`focontrol.ident.cq`, where poles lie outside the
+contour).
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ from .._typing import ArrayLike, ComplexArray, FloatArray
 from .._validation import as_float_array, check_int, check_real
 from ..lti import FOTF
 from ..lti._coerce import is_implicit_model
-from . import talbot
+from . import cq, talbot
 from ._result import IdentResult
 
 __all__ = [
@@ -38,6 +40,14 @@ __all__ = [
 ]
 
 TransferFunc = Callable[[ComplexArray], ComplexArray]
+
+#: Talbot values with M and M + 6 nodes closer than this (relative to the scale) are kept.
+_TALBOT_AGREE = 1e-9
+#: The convolution quadrature elsewhere is refined to this relative error estimate ...
+_CQ_RTOL = 1e-6
+#: ... on at most this many samples, and warns above this estimate.
+_CQ_MAX_N = 2**17 + 1
+_CQ_WARN = 2e-4
 
 
 class ImplicitTF:
@@ -66,11 +76,15 @@ class ImplicitTF:
     Time responses invert F(s) = G(s)/s (step) or G(s) (impulse) on the
     fixed Talbot contour with M nodes (default 20): about 1e-12 relative
     accuracy when the singularities of G lie on or near the negative real
-    axis; poles with large imaginary parts (lightly damped modes with
-    |Im p| t > M pi / 5) are outside the contour and give wrong values, which
-    the built-in check (the same inversion with M + 6 nodes) detects and
-    reports by an AccuracyWarning. Cost O(M N) evaluations of G for N
-    times.
+    axis. Poles with large imaginary parts (lightly damped modes with
+    |Im p| t > M pi / 5, e.g. a closed loop) lie outside the contour; the
+    same inversion with M + 6 nodes tells those times, which are computed
+    instead by the A-stable convolution quadrature (BDF2, O(h^2)) on
+    uniform grids refined up to 2^17 samples until its Richardson estimate
+    is below 1e-6 of the response's scale (about 1e-6 accuracy); an
+    AccuracyWarning says when even that stays above 2e-4 (an undamped mode
+    over thousands of periods). Cost O(M N) evaluations of G for N times,
+    plus O(n log n) for the quadrature on n samples.
 
     References
     ----------
@@ -422,20 +436,51 @@ class ImplicitTF:
         with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
             y1 = talbot.talbot_inverse(F, tt[pos], m)
             y2 = talbot.talbot_inverse(F, tt[pos], m + 6)
-        y[pos] = y1
         y[~pos] = at0
-        scale = float(np.max(np.abs(y1))) if y1.size else 1.0
-        err = float(np.max(np.abs(y1 - y2))) if y1.size else 0.0
-        if not np.all(np.isfinite(y1)) or err > 1e-6 * max(scale, 1e-300):
-            warnings.warn(
-                f"{kind} response of {self!r}: the Talbot inversion with {m} and {m + 6} "
-                f"nodes differs by {err:.3g} (scale {scale:.3g}); G probably has "
-                "singularities outside the contour (lightly damped poles): the values are "
-                "not reliable",
-                AccuracyWarning,
-                stacklevel=3,
+        good = np.isfinite(y1) & np.isfinite(y2)
+        scale = float(np.max(np.abs(y1[good]))) if np.any(good) else 0.0
+        bad = ~good | (np.abs(y1 - y2) > _TALBOT_AGREE * max(scale, 1e-300))
+        # a resonance of |G(j w)| at w_r marks poles near +-j w_r, outside the contour
+        # once w_r t > M pi / 5 (where both node counts agree on a wrong value)
+        omega = self._resonance()
+        if omega > 0.0:
+            bad |= tt[pos] * omega > 0.5 * m * math.pi / 5.0
+        if np.any(bad):
+            # singularities outside the contour at these times (lightly damped poles):
+            # the A-stable convolution quadrature, refined until it agrees with itself
+            ycq, est = cq.cq_response_at(
+                f,
+                tt[pos][bad],
+                kind,
+                rtol=_CQ_RTOL,
+                max_n=_CQ_MAX_N,
+                scale=scale,
+                h_max=2.0 * math.pi / (25.0 * omega) if omega > 0.0 else math.inf,
             )
+            y1 = y1.copy()
+            y1[bad] = ycq
+            if not (est <= _CQ_WARN):
+                warnings.warn(
+                    f"{kind} response of {self!r}: the Talbot inversion is not reliable at "
+                    f"{int(np.count_nonzero(bad))} of the times (singularities outside its "
+                    "contour), and the convolution quadrature there reached "
+                    f"{_CQ_MAX_N} samples with an estimated error of {est:.2g} of the "
+                    "response's scale: the values are not reliable",
+                    AccuracyWarning,
+                    stacklevel=3,
+                )
+        y[pos] = y1
         return tt, y
+
+    def _resonance(self) -> float:
+        """Frequency (rad/s) of the fastest resonance peak of |G(j w)| on 1e-5..1e5, 0 if none.
+
+        A peak at least 6 dB above its surroundings, as the default time grids
+        read it (:mod:`focontrol.analysis._time_grid`).
+        """
+        from ..analysis._time_grid import _frequency_scales
+
+        return float(_frequency_scales(self).omega)
 
     def _impulse_at_zero(self) -> float:
         """h(0+) = lim s G(s), s -> +inf (initial value theorem), read off large real s.
@@ -490,18 +535,22 @@ class ImplicitTF:
         Warns
         -----
         AccuracyWarning
-            If the inversion with M + 6 nodes differs by more than 1e-6 of
-            the response's scale.
+            If, at times where the Talbot inversions with M and M + 6 nodes
+            disagree, the convolution quadrature's error estimate stays
+            above 2e-4 of the response's scale.
 
         Notes
         -----
         About 1e-12 relative accuracy for singularities near the negative
         real axis (2e-13 for (1 + s)^-0.5 against the incomplete gamma
-        function). O(M N) evaluations of G.
+        function), about 1e-6 where lightly damped poles need the
+        convolution quadrature (see the class notes). O(M N) evaluations of
+        G.
 
         References
         ----------
-        Abate and Valkó (2004), fixed Talbot; Book §14.5.
+        Abate and Valkó (2004), fixed Talbot; C. Lubich, Numer. Math. 52
+        (1988) 129-145 (convolution quadrature); Book §14.5.
         """
         import control
 
@@ -542,7 +591,8 @@ class ImplicitTF:
 
         References
         ----------
-        Abate and Valkó (2004), fixed Talbot.
+        Abate and Valkó (2004), fixed Talbot; Lubich (1988), convolution
+        quadrature.
         """
         import control
 
@@ -731,8 +781,8 @@ def piezo_beam_tf(
     beta is taken. The model is undamped: G(j omega) is real, with poles at
     the natural frequencies 1.672, 10.618, 30.015, 59.285, 98.638 Hz, ...;
     |G(j 2 pi 0.1)| = 8.0026e-7 (m/s^2)/V. Its time responses oscillate
-    forever and are out of reach of the Talbot inversion (use a fitted
-    FOTF with added damping instead). Accurate while |beta L| < 300
+    forever: beyond a few periods the inversion warns that it is not
+    reliable (use a fitted FOTF with added damping instead). Accurate while |beta L| < 300
     (frequencies below about 1e5 rad/s); beyond, cosh overflows.
 
     References
