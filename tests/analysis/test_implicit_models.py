@@ -198,3 +198,34 @@ def test_margins_of_an_implicit_tf_loop() -> None:
     assert foc.stability_margins(L, epsw=10.0)[0] == math.inf
     with pytest.warns(foc.AccuracyWarning, match="gain crossover may lie beyond"):
         foc.stability_margins(binomial_factor(1.0, -1.0) * foc.fotf("1e8"))
+
+
+@pytest.mark.parametrize("k", [1.0, 10.0, 40.0])
+def test_norms_of_irrational_closed_loops_match_the_rational_ones(k: float) -> None:
+    """T, S of k LEAD / (s (0.5 s + 1)) with the FactorTF lead against the FOTF loop."""
+    plant = foc.fotf("2/(s(0.5s+1))")
+    pairs = [
+        (foc.feedback(k * LEAD * plant), foc.feedback(k * LEAD_FOTF * plant)),
+        (foc.feedback(1, k * LEAD * plant), foc.feedback(1, k * LEAD_FOTF * plant)),
+    ]
+    for got, ref in pairs:
+        v, w = foc.hinfnorm(got)
+        rv, rw = foc.hinfnorm(ref)
+        assert v == pytest.approx(rv, rel=1e-12)
+        assert w == pytest.approx(rw, rel=1e-9, abs=1e-12)
+    assert foc.h2norm(pairs[0][0]) == pytest.approx(foc.h2norm(pairs[0][1]), rel=1e-9)
+    assert foc.h2norm(pairs[1][0]) == math.inf  # S -> 1 at high frequency
+
+
+def test_norms_of_factor_tf_models() -> None:
+    assert foc.hinfnorm(LEAD) == pytest.approx((10.0, math.inf), rel=1e-12)
+    C = foc.follc(2.0, 0.5, 0.1, 0.8)  # high-frequency gain 2 x^-0.8
+    assert foc.hinfnorm(C)[0] == pytest.approx(2.0 * 0.1**-0.8, rel=1e-12)
+    half = FactorTF(1.0, ((0.0, 1.0, 1.0, 1.0, 0.5),))  # (s + 1)^-0.5: H2 = inf
+    assert foc.h2norm(half) == math.inf
+    one = FactorTF(1.0, ((0.0, 1.0, 1.0, 1.0, 1.0),))  # 1/(s + 1): H2^2 = 1/2
+    assert foc.h2norm(one) == pytest.approx(math.sqrt(0.5), rel=1e-10)
+    v, w = foc.hinfnorm(one * foc.fotf("1/(s-1)"))  # a pole in Re s > 0
+    assert v == math.inf and math.isnan(w)
+    with pytest.raises(ValueError, match="not decided"):
+        foc.hinfnorm(binomial_factor(1.0, -0.5))

@@ -48,6 +48,9 @@ def _band(L: Any) -> tuple[float, float, float]:
         lo, hi = (min(br), max(br)) if br else (1.0, 1.0)
         tau = max_delay(L.rest) if L.rest is not None else 0.0
         return lo * 1e-6, hi * 1e6, tau
+    loop = getattr(L, "loop", None)
+    if isinstance(loop, FactorTF):  # a closed loop: the band of its loop
+        return _band(loop)
     return 1e-6, 1e6, 0.0
 
 

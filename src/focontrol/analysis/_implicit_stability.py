@@ -106,7 +106,7 @@ def implicit_stability(sys: Any) -> StabilityReport:
     msg = (
         f"not decided: {sys!r} is given by its evaluation G(s) only, so its poles are not "
         "known. Build closed loops with focontrol.feedback from FOTF or FactorTF paths "
-        "(then the Nyquist criterion decides them), or fit an FOTF to it "
-        "(ImplicitTF.fit) and test that"
+        "(then the Nyquist criterion decides them; the sensitivity 1/(1 + L) is "
+        "feedback(1, L)), or fit an FOTF to it (ImplicitTF.fit) and test that"
     )
     return StabilityReport(False, False, "not-decided", None, _EMPTY, _EMPTY, math.nan, None, msg)

@@ -26,6 +26,7 @@ from .._errors import NumericalError
 from .._typing import FloatArray
 from .._validation import check_real
 from ..lti._causality import noncausal_reason
+from ..lti._coerce import is_implicit_model
 from ..lti.fotf import FOTF
 from ..lti.fpoly import ORDER_TOL
 from .frequency import _analysis_grid, _analysis_range, _bracket_solve, _siso_fotf
@@ -171,9 +172,13 @@ def hinfnorm(sys: Any) -> tuple[float, float]:
 
     Parameters
     ----------
-    sys : FOTF, SISO FOSS, SISO control.TransferFunction/StateSpace or FOTFMatrix
+    sys : FOTF, SISO FOSS, SISO control LTI, FOTFMatrix, FactorTF or ImplicitTF
         System (delays allowed); a transfer matrix gives
-        sup_omega sigma_max (:meth:`FOTFMatrix.hinfnorm`).
+        sup_omega sigma_max (:meth:`FOTFMatrix.hinfnorm`). An irrational
+        model (a FactorTF, or a closed loop built by ``feedback`` with one)
+        is searched on a refined grid over the band of its break
+        frequencies once :func:`focontrol.stability` has decided it (a
+        model whose stability is not decided raises ValueError).
 
     Returns
     -------
@@ -222,6 +227,10 @@ def hinfnorm(sys: Any) -> tuple[float, float]:
 
     if isinstance(sys, FOTFMatrix):
         return sys.hinfnorm()
+    if is_implicit_model(sys):
+        from ._implicit_norms import implicit_hinfnorm
+
+        return implicit_hinfnorm(sys)
     g = _causal_siso(sys)
     if g.is_zero():
         return 0.0, 0.0
@@ -253,9 +262,12 @@ def h2norm(sys: Any, *, rtol: float = 1e-10) -> float:
 
     Parameters
     ----------
-    sys : FOTF, SISO FOSS, SISO control.TransferFunction/StateSpace or FOTFMatrix
+    sys : FOTF, SISO FOSS, SISO control LTI, FOTFMatrix, FactorTF or ImplicitTF
         System (an input-output delay does not change the norm); a transfer
         matrix gives sqrt(sum_ij ||G_ij||_2^2) (:meth:`FOTFMatrix.h2norm`).
+        An irrational model is integrated over the band of its break
+        frequencies with power-law tails measured at its ends, once its
+        stability is decided (as :func:`hinfnorm`).
     rtol : float, default 1e-10
         Relative tolerance of the quadrature (of the squared norm).
 
@@ -301,6 +313,10 @@ def h2norm(sys: Any, *, rtol: float = 1e-10) -> float:
 
     if isinstance(sys, FOTFMatrix):
         return sys.h2norm()
+    if is_implicit_model(sys):
+        from ._implicit_norms import implicit_h2norm
+
+        return implicit_h2norm(sys, rtol)
     g = _causal_siso(sys)
     if g.is_zero():
         return 0.0
