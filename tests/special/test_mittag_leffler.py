@@ -189,6 +189,40 @@ def test_mittag_leffler_gamma_above_one_on_the_cut_rays(
     _check(z, complex(got), ref, f"E^{gamma}_{alpha},{beta}")
 
 
+@pytest.mark.parametrize(
+    ("radius", "offset", "ray", "alpha", "beta", "gamma"),
+    [
+        # z = radius exp(i ray (alpha pi + offset)); ids: error before the fix / target
+        pytest.param(15.0, -0.02, 1, 0.75, 0.5, 3.0, id="252x"),
+        pytest.param(15.0, -0.05, -1, 0.75, 0.75, 3.0, id="44x-lower-ray"),
+        pytest.param(15.0, -0.02, -1, 0.75, 0.5, 2.5, id="53x-gamma-2.5"),
+        pytest.param(4.0, -1e-6, 1, 0.45, 2.0, 1.5, id="2.2x-gamma-1.5"),
+        pytest.param(15.0, 0.01, 1, 1.0, 0.5, 3.0, id="6.3x-alpha1-below-axis"),
+        pytest.param(4.0, 1e-6, 1, 0.75, 0.5, 2.5, id="3.9x-beyond-ray"),
+        pytest.param(1.0, 0.01, 1, 0.25, 1.0, 3.0, id="2.4x-beyond-ray"),
+    ],
+)
+def test_mittag_leffler_gamma_above_one_next_to_the_cut_rays(
+    radius: float, offset: float, ray: int, alpha: float, beta: float, gamma: float
+) -> None:
+    """Issue 10 item 7: just off the rays (a root with small phi on either side of
+    the cut) the contour's bounds admitted no contour to the right of the pole /
+    branch point of order gamma and the one to its left failed its target."""
+    z = radius * cmath.exp(1j * ray * (alpha * math.pi + offset))
+    ref = ml_ref(z, alpha, beta, gamma)
+    _check(z, complex(mittag_leffler(z, alpha, beta, gamma)), ref, f"E^{gamma}_{alpha},{beta}")
+
+
+def test_mittag_leffler_next_to_the_cut_vectorised() -> None:
+    """One array across both rays arg z = +-0.75 pi at |z| = 15 (values ~1e-4)."""
+    offsets = (-0.1, -0.05, -0.02, -0.01, -1e-3, 0.0, 1e-3, 0.01, 0.05)
+    z = np.array([15.0 * cmath.exp(1j * (0.75 * math.pi + d)) for d in offsets])
+    z = np.concatenate([z, z.conj()])
+    got = mittag_leffler(z, 0.75, 0.5, 3.0)
+    for zi, gi in zip(z, got, strict=True):
+        _check(zi, complex(gi), ml_ref(complex(zi), 0.75, 0.5, 3.0), "E^3_0.75,0.5")
+
+
 def test_mittag_leffler_recurrence_in_beta() -> None:
     """E_{a,b}(z) = 1/Gamma(b) + z E_{a,a+b}(z) (series identity), dense in z."""
     z = np.linspace(-40, 8, 241)
@@ -247,10 +281,10 @@ def test_mittag_leffler_deriv_matches_mpmath_finite_difference(alpha: float, bet
 def test_mittag_leffler_deriv_k0_and_exp() -> None:
     z = np.linspace(-20, 5, 51)
     np.testing.assert_allclose(mittag_leffler_deriv(z, 0.7, 1.2, 0), mittag_leffler(z, 0.7, 1.2))
-    # alpha = 1, z < 0 puts a pole of order k + 1 on the branch cut (arg z = alpha pi):
-    # the recurrence in gamma gives full accuracy up to k = 2 (was 1.4e-10 relative at
-    # z = -20 for k = 1); k = 4 needs E_{1,5}, beyond the node budget: about 1e-11
-    for k, rtol in ((1, 4e-15), (2, 4e-15), (4, 2e-11)):
+    # alpha = 1, z < 0 puts a pole of order k + 1 on the branch cut (arg z = alpha pi);
+    # E^{k+1}_{1,k+1}(z) = exp(z) / k! in closed form keeps relative accuracy at the tiny
+    # values (was 1.4e-10 relative at z = -20 for k = 1, 1e-11 for k = 4)
+    for k, rtol in ((1, 4e-15), (2, 4e-15), (4, 4e-15)):
         got = mittag_leffler_deriv(z, 1.0, 1.0, k)
         np.testing.assert_allclose(got, np.exp(z), rtol=rtol, atol=0.0)
 
@@ -416,15 +450,45 @@ def test_mittag_leffler_dense_sweep() -> None:
                 failures.append((z, a, b, g, got, ref))
             continue
         tol = RTOL * abs(ref) + ATOL
-        if g > 1 and abs(cmath.phase(complex(z))) >= 0.9 * a * math.pi:
-            # remaining weak spot: a pole of order gamma next to (not on) the branch cut
-            # arg z = +-alpha pi at |z| ~ 15 (alpha ~ 0.75, gamma = 3): 4 points, up to 7.1x
-            # the target (was 10x, on the rays, before the recurrence in gamma)
-            tol *= 8
         if abs(got - ref) > tol:
             failures.append((z, a, b, g, got, ref))
     assert not failures, failures[:10]
     assert len(unreferenced) <= 0.02 * len(cases), unreferenced[:10]
+
+
+def _cases_near_cut() -> list[tuple[complex, float, float, float]]:
+    """gamma > 1 on and next to the ray arg z = alpha pi (the lower ray by conjugation)."""
+    out: list[tuple[complex, float, float, float]] = []
+    offsets = (0.0, 1e-6, -1e-6, 1e-3, -1e-3, 0.01, -0.01, 0.02, -0.02, 0.05, -0.05, 0.1, -0.1)
+    offsets += (0.2, -0.2)
+    for alpha in (0.2, 0.25, 0.45, 0.5, 0.75, 0.9, 1.0, 1.3, 1.5):
+        for beta in sorted({alpha, 0.5, 1.0, 2.0}):
+            for gamma in (1.5, 2.0, 2.5, 3.0):
+                for radius in (1.0, 4.0, 15.0):
+                    if radius ** (1 / alpha) >= 150:
+                        continue
+                    for d in offsets:
+                        z = radius * cmath.exp(1j * (alpha * math.pi + d))
+                        if alpha == 1.0 and d == 0.0:
+                            z = complex(-radius, 0.0)
+                        out.append((z, alpha, beta, gamma))
+    return out
+
+
+@pytest.mark.slow
+def test_mittag_leffler_gamma_above_one_near_cut_sweep() -> None:
+    """Issue 10 item 7: both rays, 9444 points (was 336 above the target, up to 252x)."""
+    failures = []
+    for z, a, b, g in _cases_near_cut():
+        ref = ml_ref(z, a, b, g)
+        pairs = [(z, ref)] if z.imag == 0 else [(z, ref), (z.conjugate(), ref.conjugate())]
+        for zz, rr in pairs:
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")
+                got = complex(mittag_leffler(zz.real if zz.imag == 0 else zz, a, b, g))
+            if not abs(got - rr) <= RTOL * abs(rr) + ATOL:
+                failures.append((zz, a, b, g, got, rr))
+    assert not failures, failures[:10]
 
 
 def test_series_of_huge_alpha_stops_at_the_underflow() -> None:

@@ -20,6 +20,19 @@ right of the contour are added separately:
   quadrature); for gamma > 1 the arc integrals come from gamma - floor(gamma)
   by the three-term recurrence in gamma.
 
+gamma > 1 next to the cut: Garrappa's bounds admit no contour to the right of
+a singularity of strength gamma > 1 with small phi (the right-unbounded design
+fails for p >= 2 at 1e-15), and the region to its left shrinks to nothing as
+the root approaches the negative real axis (the rays arg lam = +-alpha pi).
+Roots with phi <= 0.5 are kept inside the contour instead; in the variable u
+of s = mu (1 + iu)^2 they sit at Im u = 1 - sqrt(phi/mu), beside the image
+Im u = 1 of the cut (near the cut e^s is about e^(-|s_j|) there, which damps
+them). The contour is designed for the remaining singularities (the origin
+alone for alpha <= 1), and for every point with a root of phi <= 2 (either
+side of the cut) the trapezoidal step is halved until two successive sums
+agree (the error decays geometrically in 1/h, so the finer sum is far better
+than their difference).
+
 Vectorization: the contour parameters depend on a point only through the
 quantities phi(s_j) = (Re s_j + |s_j|)/2 that bound its region. They are
 rounded onto a geometric grid (outwards from the contour, which keeps the
@@ -49,6 +62,18 @@ _GRID = math.log(2.0) / 32.0  # quantization step of log(phi)
 _IDX_ZERO = -(10**6)  # grid index standing for phi = 0 (the origin)
 _IDX_INF = 10**6  # grid index standing for phi = +inf (right-unbounded)
 _CHUNK = 4096  # points per block in the matrix kernels
+#: gamma > 1: the step is refined where a root of s^alpha = lam has phi <= _GUARD_BAND
+#: (either side of the cut), and roots with phi <= _GUARD_PHI are kept inside the contour
+_GUARD_BAND = 2.0
+_GUARD_PHI = 0.5
+#: ... if they lie at Im u >= _GUARD_YMIN in the variable u of s = mu (1 + iu)^2
+_GUARD_YMIN = 0.3
+#: step halvings at most, and the agreement of successive sums that ends them
+_GUARD_LEVELS = 3
+_GUARD_RTOL = 1e-14
+_GUARD_ATOL = 1e-16
+#: the guarded sums run until e^(Re s) < eps e^(-_GUARD_TAIL): results far below 1
+_GUARD_TAIL = 12.0
 
 
 @dataclass(frozen=True)
@@ -538,6 +563,108 @@ def _contour_sum(
     return out
 
 
+def cut_distance(lam: ComplexArray, alpha: float) -> FloatArray:
+    """Distance, in arg s, of the root of s^alpha = lam nearest to arg s = +-pi.
+
+    Roots on either side of the cut count (those just beyond it lie on the next
+    sheet: the principal branch then has a nearly singular jump on the cut).
+    """
+    th = np.angle(lam)
+    d = np.minimum(
+        np.abs(np.remainder(th - alpha * math.pi + math.pi, _TWO_PI) - math.pi),
+        np.abs(np.remainder(th + alpha * math.pi + math.pi, _TWO_PI) - math.pi),
+    )
+    return np.asarray(d / alpha, dtype=np.float64)
+
+
+def _select(
+    phis: FloatArray, p0: FloatArray, gamma: float, st: OpcSettings
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, FloatArray]:
+    """Region and rounded bounds of every point, loosening the tolerance where needed.
+
+    Returns (r, li, ri, achieved); achieved is NaN where no tolerance up to
+    1e-7 fits the node budget.
+    """
+    n = phis.shape[0]
+    r = np.zeros(n, dtype=np.int64)
+    li = np.zeros(n, dtype=np.int64)
+    ri = np.zeros(n, dtype=np.int64)
+    achieved = np.full(n, np.nan)
+    log_tol = st.log_tol
+    pending = np.arange(n)
+    for _attempt in range(8):
+        rr, ll, rrr, nmin = _choose(phis[pending], p0[pending], gamma, replace_tol(st, log_tol))
+        good = nmin <= st.max_nodes
+        idx = pending[good]
+        r[idx], li[idx], ri[idx] = rr[good], ll[good], rrr[good]
+        achieved[idx] = log_tol
+        pending = pending[~good]
+        if pending.size == 0:
+            break
+        log_tol += math.log(10.0)
+    return r, li, ri, achieved
+
+
+def _mu_of(
+    li: np.ndarray, ri: np.ndarray, p0: FloatArray, achieved: FloatArray, gamma: float
+) -> FloatArray:
+    """Parameter mu of the contour of every point (0 where none was found)."""
+    mu = np.zeros(li.shape)
+    ok = np.isfinite(achieved)
+    keys = np.stack([li, ri, np.round(np.where(ok, achieved, 0.0) * 1e6).astype(np.int64)], axis=1)
+    uniq, inv = np.unique(keys[ok], axis=0, return_inverse=True)
+    inv = inv.reshape(-1)
+    vals = np.empty(uniq.shape[0])
+    first = np.nonzero(ok)[0][np.unique(inv, return_index=True)[1]]
+    for g, i in enumerate(first):
+        p = float(p0[i]) if li[i] == _IDX_ZERO else gamma
+        vals[g] = _group_nodes(int(li[i]), int(ri[i]), p, gamma, float(achieved[i]))[0]
+    mu[ok] = vals[inv]
+    return mu
+
+
+def _drop(
+    sing: ComplexArray, phis: FloatArray, mask: np.ndarray
+) -> tuple[ComplexArray, FloatArray]:
+    """Remove the singularities under mask (they stay inside the contour), keep phi sorted."""
+    ph = np.where(mask, np.inf, phis)
+    sg = np.where(mask, 0.0, sing)
+    order = np.argsort(ph, axis=1, kind="stable")
+    return np.take_along_axis(sg, order, axis=1), np.take_along_axis(ph, order, axis=1)
+
+
+def _refined_sum(
+    lam: ComplexArray,
+    real: bool,
+    mu: float,
+    h: float,
+    alpha: float,
+    beta: float,
+    gamma: float,
+    branch: tuple[ComplexArray, FloatArray, np.ndarray] | None,
+) -> tuple[ComplexArray, FloatArray]:
+    """Trapezoidal sum with the step halved until two successive sums agree.
+
+    The error of the trapezoidal rule decays geometrically in 1/h, so the sum
+    with step h/2 is far more accurate than the difference to the sum with step
+    h, which is returned as the (pessimistic) error estimate.
+    """
+    nodes = math.ceil(math.sqrt(1.0 - (_LOG_EPS - _GUARD_TAIL) / mu) / h)
+    out = _contour_sum(lam, real, mu, h, nodes, alpha, beta, gamma, branch)
+    diff = np.full(lam.shape, np.inf)
+    todo = np.arange(lam.size)
+    for _level in range(_GUARD_LEVELS):
+        h, nodes = h / 2.0, 2 * nodes
+        sub = None if branch is None else (branch[0][todo], branch[1][todo], branch[2][todo])
+        cur = _contour_sum(lam[todo], real, mu, h, nodes, alpha, beta, gamma, sub)
+        diff[todo] = np.abs(cur - out[todo])
+        out[todo] = cur
+        todo = todo[diff[todo] > _GUARD_RTOL * np.abs(cur) + _GUARD_ATOL]
+        if todo.size == 0:
+            break
+    return out, diff
+
+
 def opc_eval(
     lam: ComplexArray,
     alpha: float,
@@ -551,6 +678,10 @@ def opc_eval(
     Returns the values and, per point, the log of the tolerance actually met
     (larger than ``settings.log_tol`` where the node budget forced a looser
     target).
+
+    gamma > 1: roots of s^alpha = lam with phi <= 0.5 stay inside the
+    contour, and where a root (either side of the cut) has phi <= 2 the
+    step is halved until successive sums agree (see the module docstring).
     """
     st = settings or OpcSettings()
     n = lam.size
@@ -558,44 +689,41 @@ def opc_eval(
     achieved = np.full(n, st.log_tol)
     if n == 0:
         return out, achieved
-    sing, phis, _cut_pole = _singularities(lam, alpha)
+    sing0, phis0, _cut_pole = _singularities(lam, alpha)
     m_int = gamma == round(gamma)
-    p0_plain = max(0.0, -2.0 * (alpha * gamma - beta + 1.0))
-    # Known weakness: a pole of order gamma > 1 on the cut (arg lam = +-alpha pi,
-    # e.g. alpha = 1 and lam < 0) is not reflected in the contour design; raising
-    # the origin's strength makes the right-unbounded design fail, so the plain
-    # strength is kept. The caller lowers gamma by the recurrence there instead.
-    p0 = np.full(n, p0_plain)
-    log_tol = st.log_tol
-    pending = np.arange(n)
-    r = np.zeros(n, dtype=np.int64)
-    li = np.zeros(n, dtype=np.int64)
-    ri = np.zeros(n, dtype=np.int64)
-    for _attempt in range(8):
-        rr, ll, rrr, nmin = _choose(phis[pending], p0[pending], gamma, replace_tol(st, log_tol))
-        good = nmin <= st.max_nodes
-        idx = pending[good]
-        r[idx], li[idx], ri[idx] = rr[good], ll[good], rrr[good]
-        achieved[idx] = log_tol
-        pending = pending[~good]
-        if pending.size == 0:
-            break
-        log_tol += math.log(10.0)
-    if pending.size:
-        achieved[pending] = np.nan
-    done = np.setdiff1d(np.arange(n), pending, assume_unique=True)
+    p0 = np.full(n, max(0.0, -2.0 * (alpha * gamma - beta + 1.0)))
+    guard = np.zeros(n, dtype=bool)
+    inner = np.zeros(phis0.shape, dtype=bool)
+    if gamma > 1.0:
+        rad = np.abs(lam) ** (1.0 / alpha)
+        guard = rad * np.sin(0.5 * cut_distance(lam, alpha)) ** 2 <= _GUARD_BAND
+        inner = guard[:, None] & (phis0 <= _GUARD_PHI)
+    sing, phis = _drop(sing0, phis0, inner)
+    r, li, ri, achieved = _select(phis, p0, gamma, st)
+    if inner.any():
+        # the dropped roots must lie well inside the chosen contour: Im u = 1 -
+        # sqrt(phi/mu) >= _GUARD_YMIN; elsewhere keep them (Garrappa's regions)
+        mu_pt = _mu_of(li, ri, p0, achieved, gamma)
+        worst = np.max(np.where(inner, phis0, 0.0), axis=1)
+        undo = inner.any(axis=1) & ~(mu_pt * (1.0 - _GUARD_YMIN) ** 2 >= worst)
+        if undo.any():
+            sing[undo], phis[undo] = sing0[undo], phis0[undo]
+            r[undo], li[undo], ri[undo], achieved[undo] = _select(phis[undo], p0[undo], gamma, st)
+    pending = np.nonzero(np.isnan(achieved))[0]
+    done = np.nonzero(~np.isnan(achieved))[0]
     if done.size == 0:
         return out * np.nan, achieved
     jn = sing.shape[1]
     ext = np.arange(jn)[None, :] >= r[:, None] if jn else np.zeros((n, 0), dtype=bool)
     ext &= np.isfinite(phis)
-    # group points by (achieved tolerance, rounded bounds)
+    # group points by (achieved tolerance, rounded bounds, guarded or not)
     keys = np.stack(
         [
             np.round(achieved[done] * 1e6).astype(np.int64),
             li[done],
             ri[done],
             np.round(p0[done] * 1e6).astype(np.int64),
+            guard[done].astype(np.int64),
         ],
         axis=1,
     )
@@ -612,7 +740,13 @@ def opc_eval(
         needs_branch = (not m_int) and bool(ext[pts].any())
         branch = (sing[pts], phis[pts], ext[pts]) if needs_branch else None
         real_g = real and not needs_branch
-        out[pts] = _contour_sum(lam[pts], real_g, mu, h, nn, alpha, beta, gamma, branch)
+        if uniq[g, 4]:
+            val, diff = _refined_sum(lam[pts], real_g, mu, h, alpha, beta, gamma, branch)
+            out[pts] = val
+            with np.errstate(divide="ignore"):
+                achieved[pts] = np.maximum(lt, np.log(diff / (1.0 + np.abs(val))))
+        else:
+            out[pts] = _contour_sum(lam[pts], real_g, mu, h, nn, alpha, beta, gamma, branch)
     # contributions of the exterior singularities
     if jn and ext.any():
         if m_int:

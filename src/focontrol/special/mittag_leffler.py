@@ -31,15 +31,9 @@ __all__ = [
 ]
 
 _OPC = OpcSettings(max_nodes=1500)
-#: half-width, in arg s (radians), of the band around the branch cut where
-#: gamma > 1 is lowered by the recurrence in gamma (measured: farther off the
-#: ray the contour value is the better one)
-_CUT_BAND = 0.03
-#: within _ON_RAY of the cut the recurrence is accepted up to a larger error bound
-_ON_RAY = 1e-3
-#: relative error bounds below which the recurrence in gamma is preferred
-_REC_ACCEPT_ON = 5e-13
-_REC_ACCEPT_NEAR = 1e-13
+#: closed form exp(z) / Gamma(gamma) for alpha = 1, beta = gamma while Gamma(gamma) is finite
+_GAMMA_MAX = 170.0
+_EXP_SHIFT = 700.0
 #: the contour aims at 1e-15; a warning is due only when the node budget forces a
 #: tolerance looser than the documented accuracy (1e-13 relative)
 _NOMINAL_TOL = 1e-15
@@ -94,10 +88,17 @@ def _prabhakar(
     if todo.size == 0:
         return out, tol, err
     zz = z[todo]
-    if alpha == 1.0 and beta == 1.0 and gamma == 1.0:
+    if alpha == 1.0 and beta == gamma and gamma <= _GAMMA_MAX:
+        # E^gamma_{1,gamma}(z) = exp(z) / Gamma(gamma), as (gamma)_k / Gamma(k + gamma) =
+        # 1 / Gamma(gamma); near the overflow of exp the division goes into the exponent
+        late = zz.real > _EXP_SHIFT
         with np.errstate(over="ignore", invalid="ignore"):
-            out[todo] = np.exp(zz)
-        err[todo] = _EPS * np.abs(out[todo])
+            val = np.exp(zz - np.where(late, math.lgamma(gamma), 0.0))
+        scale = np.where(late, 1.0, 1.0 / math.gamma(gamma))
+        val.real *= scale  # part by part: a complex product turns inf + 0j into inf + nan j
+        val.imag *= scale
+        out[todo] = val
+        err[todo] = 2.0 * _EPS * np.abs(val)
         return out, tol, err
     # huge |z|: asymptotic expansions, evaluated in logarithms (no overflow)
     huge = asym_applies(zz, alpha)
@@ -123,23 +124,6 @@ def _prabhakar(
         out[todo[idx]] = val[ok]
         err[todo[idx]] = s_err[ok]
         rest[idx] = False
-    if gamma > 1.0 and rest.any():
-        # next to the rays arg z = +-alpha pi a root sits on the branch cut, where
-        # the integrand has a pole (branch point) of order gamma that the contour
-        # design does not see: lower gamma to at most 1 by the recurrence, unless
-        # a lowered function itself needs more nodes than the budget
-        dist = _cut_distance(zz, alpha)
-        near = rest & (dist <= _CUT_BAND)
-        if near.any():
-            nidx = np.nonzero(near)[0]
-            val_r, err_r = _gamma_recurrence(zz[nidx], alpha, beta, gamma, real)
-            # kept where the recurrence does not cancel: its error bound (pessimistic,
-            # by ~30x) within 5e-13 on the ray, 1e-13 just off it (measured choice)
-            accept = np.where(dist[nidx] <= _ON_RAY, _REC_ACCEPT_ON, _REC_ACCEPT_NEAR)
-            good = err_r <= accept * np.abs(val_r) + 1e-16
-            out[todo[nidx[good]]] = val_r[good]
-            err[todo[nidx[good]]] = err_r[good]
-            rest[nidx[good]] = False
     ridx = np.nonzero(rest)[0]
     if ridx.size:
         val, achieved = opc_eval(zz[ridx], alpha, beta, gamma, real, _OPC)
@@ -165,46 +149,6 @@ def _warn_loose(tol: FloatArray) -> None:
             AccuracyWarning,
             stacklevel=3,
         )
-
-
-def _cut_distance(z: ComplexArray, alpha: float) -> FloatArray:
-    """Distance, in arg s, of the nearest root s_j of s^alpha = z from arg s = +-pi."""
-    th = np.angle(z)
-    two_pi = 2.0 * math.pi
-    d = np.minimum(
-        np.abs(np.remainder(th - alpha * math.pi + math.pi, two_pi) - math.pi),
-        np.abs(np.remainder(th + alpha * math.pi + math.pi, two_pi) - math.pi),
-    )
-    return np.asarray(d / alpha, dtype=np.float64)
-
-
-def _gamma_recurrence(
-    z: ComplexArray, alpha: float, beta: float, gamma: float, real: bool
-) -> tuple[ComplexArray, FloatArray]:
-    """E^gamma_{alpha,beta} from E^g0_{alpha,beta-i}, g0 = gamma - n in (0, 1], i = 0..n.
-
-    Returns the values and a bound on their error propagated from the lowered
-    values (large where the recurrence cancels).
-
-    alpha g E^{g+1}_{alpha,b} = E^g_{alpha,b-1} + (1 - b + alpha g) E^g_{alpha,b}
-    (Prabhakar's recurrence; the same one the branch-cut integrals use).
-    """
-    n = math.ceil(gamma) - 1
-    g = gamma - n
-    parts = [_prabhakar(z, alpha, beta - i, g, real) for i in range(n + 1)]
-    tol = np.max([t for _, t, _ in parts], axis=0)
-    vals = [v for v, _, _ in parts]
-    # error bounds of the lowered values, carried along
-    errs = [e for _, _, e in parts]
-    for _ in range(n):
-        c = [abs(1.0 - (beta - i) + alpha * g) for i in range(len(vals) - 1)]
-        vals = [
-            (vals[i + 1] + (1.0 - (beta - i) + alpha * g) * vals[i]) / (alpha * g)
-            for i in range(len(vals) - 1)
-        ]
-        errs = [(errs[i + 1] + c[i] * errs[i]) / (alpha * g) for i in range(len(errs) - 1)]
-        g += 1.0
-    return vals[0], np.asarray(np.where(tol <= _WARN_TOL, errs[0], np.inf), dtype=np.float64)
 
 
 def _at_infinity(z: ComplexArray, alpha: float, beta: float, gamma: float) -> ComplexArray:
@@ -285,7 +229,9 @@ def mittag_leffler(
     cuts moved onto parabolic arcs. Points with the same contour share nodes,
     so the cost is O(N) for N points with a small constant (about 60-150
     nodes per point, one matrix-vector product per group). Closed form
-    ``exp(z)`` for alpha = beta = gamma = 1.
+    ``exp(z) / Gamma(gamma)`` for alpha = 1, beta = gamma (Prabhakar:
+    ``(gamma)_k / Gamma(k + gamma) = 1 / Gamma(gamma)``), ``exp(z)`` for
+    alpha = beta = gamma = 1.
 
     Huge arguments, ``|z|^(1/alpha) >= 1e3`` (up to the largest double):
     the asymptotic expansion ``sum_j X_j(z) + A(z)`` (Watson's lemma on the
@@ -300,19 +246,27 @@ def mittag_leffler(
     is the function's own conditioning, about ``|s_j| eps`` relative (the
     phase of e^(s_j)).
 
-    For gamma > 1 on the rays arg z = +-alpha pi (within 0.03 in arg s), where
-    a root s_j sits on (or next to) the branch cut and the integrand has a
-    pole of order gamma there, gamma is lowered to at most 1 by Prabhakar's recurrence
-    ``alpha g E^{g+1}_{alpha,b} = E^g_{alpha,b-1} + (1 - b + alpha g)
-    E^g_{alpha,b}`` wherever its propagated error bound is small (kept
-    otherwise: the contour value); the remaining error there is at most about
-    7e-13 (alpha near 0.75, |z| ~ 15, gamma = 3, just off the ray).
+    For gamma > 1 on and next to the rays arg z = +-alpha pi, where a root
+    s_j sits on or near the branch cut (on the principal sheet or just
+    beyond the cut) and the integrand has a pole (branch point) of order
+    gamma there: Garrappa's bounds admit no contour to the right of a
+    singularity of strength gamma > 1 with small ``phi_j = (Re s_j +
+    |s_j|) / 2``, and the region to its left shrinks to nothing as s_j
+    approaches the cut. Roots with ``phi_j <= 0.5`` are then kept inside the
+    contour (no residue; on the parabola they lie beside the cut, where
+    e^s damps them), the contour is designed for the origin alone, and
+    wherever a root has ``phi_j <= 2`` the trapezoidal step is halved until
+    two successive sums agree to 1e-14 relative (1-4 times the plain
+    number of nodes).
 
     Tested accuracy against mpmath at 40 digits, ``|error| <= 1e-13 |E| +
     1e-15``, for alpha in [0.1, 2.5], beta in {alpha, 0.5, 1, 2}, gamma in
-    {0.5, 1, 2, 3}, real z in [-60, 10] and complex |z| <= 50 on all rays;
-    see ``tests/special/test_mittag_leffler.py`` and BENCHMARKS.md for the
-    errors by region.
+    {0.5, 1, 2, 3}, real z in [-60, 10] and complex |z| <= 50 on all rays,
+    and next to the cut rays for gamma in {1.5, 2, 2.5, 3}: ``arg z =
+    +-(alpha pi + d)``, ``|d| <= 0.2``, |z| in {1, 4, 15} with
+    ``|z|^(1/alpha) < 150``, alpha in [0.2, 1.5] (worst error 0.08 of that
+    bound); see ``tests/special/test_mittag_leffler.py`` and BENCHMARKS.md
+    for the errors by region.
 
     References
     ----------
@@ -377,10 +331,10 @@ def mittag_leffler_deriv(
     Prabhakar function with an integer third parameter, whose Laplace
     transform ``s^(alpha - beta) / (s^alpha - z)^(k+1)`` has poles of order
     k + 1 (closed-form residues). Same O(N) cost as :func:`mittag_leffler`
-    and the same accuracy. On the rays arg z = +-alpha pi (e.g. alpha = 1,
-    z < 0) the pole of order k + 1 sits on the branch cut; the recurrence in
-    the third parameter keeps full accuracy there up to k = 2, while k >= 4
-    with alpha k + beta large falls back to the contour (about 1e-11).
+    and the same accuracy, also on the rays arg z = +-alpha pi where the
+    pole of order k + 1 sits on the branch cut (see :func:`mittag_leffler`).
+    For alpha = beta = 1 the closed form ``E^{k+1}_{1,k+1}(z) = exp(z) / k!``
+    gives ``exp(z)`` to a few ulps, relative, for every k.
 
     References
     ----------
