@@ -148,7 +148,8 @@ def test_forced_response_gl_equals_plain_recursion_random_input() -> None:
     h = 0.02
     t = np.arange(500) * h
     u = rng.normal(size=t.size)
-    y = foc.forced_response(foc.fotf("(s^0.5 + 1)/(0.8s^2.2 + 0.5s^0.9 + 1)"), t, u).outputs
+    G = foc.fotf("(s^0.5 + 1)/(0.8s^2.2 + 0.5s^0.9 + 1)")
+    y = foc.forced_response(G, t, u, method="gl", order=1).outputs
     ref = _plain_gl([0.8, 0.5, 1], [2.2, 0.9, 0], [1, 1], [0.5, 0], u, h)
     assert np.max(np.abs(y - ref)) <= 1e-10 * np.max(np.abs(ref))
 
@@ -157,12 +158,13 @@ def test_forced_response_first_sample_counts() -> None:
     G = foc.fotf("1/(s^0.7 + 2)")
     t = _grid(2.0, 201)
     ys = foc.step_response(G, t, method="gl", order=1).outputs
-    yf = foc.forced_response(G, t, np.ones(t.size)).outputs
+    yf = foc.forced_response(G, t, np.ones(t.size), method="gl", order=1).outputs
     np.testing.assert_allclose(yf, ys, rtol=1e-12, atol=1e-14)
     # dropping u_0 (what fode_sol does) changes the response by O(h^alpha)
     u = np.ones(t.size)
     u[0] = 0.0
-    assert np.max(np.abs(foc.forced_response(G, t, u).outputs - ys)) > 1e-3
+    yd = foc.forced_response(G, t, u, method="gl", order=1).outputs
+    assert np.max(np.abs(yd - ys)) > 1e-3
 
 
 # --------------------------------------------- gl: orders against closed forms
@@ -318,7 +320,7 @@ def test_forced_response_delay_not_multiple_warns() -> None:
     G = foc.fotf("exp(-0.123s)/(s + 1)")
     t = np.arange(201) * 0.01
     with pytest.warns(DelayInterpolationWarning):
-        foc.forced_response(G, t, np.sin(t))
+        foc.forced_response(G, t, np.sin(t), method="gl")
 
 
 def test_step_response_loop_delay_method_of_steps() -> None:
@@ -352,7 +354,8 @@ def test_step_response_foss_matches_fotf_and_mimo_shape() -> None:
     mimo = foc.FOSS(A, np.eye(2), C, np.zeros((3, 2)), 0.6)
     r = foc.step_response(mimo, t, method="gl", order=1)
     assert r.outputs.shape == (3, 2, t.size)
-    r2 = foc.forced_response(mimo, t, np.vstack([np.ones(t.size), np.zeros(t.size)]), method="gl")
+    u = np.vstack([np.ones(t.size), np.zeros(t.size)])
+    r2 = foc.forced_response(mimo, t, u, method="gl", order=1)
     np.testing.assert_allclose(r2.outputs, r.outputs[:, 0, :], atol=1e-12)
 
 
@@ -449,6 +452,22 @@ def test_step_response_rejects_sys() -> None:
         foc.step_response([1.0], 1.0)
     with pytest.raises(ValueError, match="sys must be causal"):
         foc.step_response(foc.fotf("1/(s + 1)") / foc.fotf("exp(-1s)"), 1.0)
+
+
+def test_default_forced_response_is_accurate() -> None:
+    """The book's lightly damped plant driven by sin t on h = 0.02: the default was the
+    order-1 GL quadrature, 0.17 off (of a response of size ~1.2); the default now is the
+    exact response to the piecewise-linear input, checked against a 16x finer one."""
+    G = foc.fotf("1/(0.8s^2.2+0.5s^0.9+1)")
+    t = np.linspace(0.0, 20.0, 1001)
+    r = foc.forced_response(G, t, np.sin(t))
+    assert r.method == "exact"
+    fine = np.linspace(0.0, 20.0, 16001)
+    ref = foc.forced_response(G, fine, np.sin(fine), method="exact").outputs[::16]
+    assert np.max(np.abs(r.outputs - ref)) <= 2e-4 * np.max(np.abs(ref))
+    # an explicit gl gets the A-stable order 2 by default
+    r2 = foc.forced_response(G, t, np.sin(t), method="gl")
+    assert r2.order == 2 and np.max(np.abs(r2.outputs - ref)) <= 5e-3 * np.max(np.abs(ref))
 
 
 def test_forced_response_rejects_inputs() -> None:

@@ -62,6 +62,7 @@ from .._validation import as_float_array, check_int, check_option, check_real, c
 from ..calculus import fderiv
 from ..fode import solve_linear_fode
 from ..lti import FOSS, FOTF, FPoly
+from ..lti._coerce import is_implicit_model
 from ..special.convolution import causal_convolve, toeplitz_lower_solve
 from ..special.weights import lubich_weights
 from ._time_grid import DEFAULT_N, default_grid
@@ -533,6 +534,59 @@ def _gl_refined(
     return prev, dropped, est, False
 
 
+def _forced_exact_affordable(plant: _Plant, n: int) -> bool:
+    """Whether "auto" solves a forced response exactly (FOH): every entry reliable and the
+    step and ramp responses within _AUTO_EXACT_FALLBACK evaluations."""
+    if not _exact_available() or plant.foss is not None:
+        return False
+    total = 0
+    for row in plant.tfs:
+        for g in row:
+            k = _exact_terms(g, _FALLBACK_MAX_DEGREE)
+            if k is None:
+                return False
+            total += 2 * k * n
+    return total <= _AUTO_EXACT_FALLBACK
+
+
+def _implicit_forced(
+    sys: Any, timepts: Any, inputs: Any, initial_state: Any, method: str, order: int | None
+) -> control.TimeResponseData:
+    """Forced response of an implicit model by the convolution quadrature (refined)."""
+    from ..ident.cq import cq_forced_response
+    from .frequency import _model_name
+
+    if method != "auto":
+        raise ValueError(
+            f"method must be 'auto' for an implicit model (convolution quadrature), got {method!r}"
+        )
+    if order is not None:
+        raise ValueError(f"order must be None for an implicit model, got {order!r}")
+    if initial_state is not None and np.any(np.asarray(initial_state, dtype=float) != 0):
+        raise ValueError("initial_state must be 0 for an implicit model (it has no state)")
+    t, _h = check_uniform_grid("timepts", timepts)
+    u = as_float_array("inputs", inputs)
+    if u.shape != t.shape:
+        raise ValueError(f"inputs must have shape ({t.size},) for a SISO model, got {u.shape}")
+    y, est = cq_forced_response(sys, t, u, rtol=1e-6, max_n=2**17 + 1)
+    if not est <= _AUTO_RTOL:
+        warnings.warn(
+            f"the forced response of {_model_name(sys, sys)} reached {2**17 + 1} samples of the "
+            f"convolution quadrature with an estimated error of {est:.2g} of its scale "
+            f"(target {_AUTO_RTOL:g})",
+            AccuracyWarning,
+            stacklevel=3,
+        )
+    name = _model_name(sys, sys)
+    plant = _Plant([[FOTF(1.0)]], None, name)
+    resp = _response_data(
+        t, y.reshape(1, -1), u.reshape(1, -1), plant, "forced", "cq", 2
+    )
+    resp.method = "cq"
+    resp.order = None
+    return resp
+
+
 def _auto_fallback(
     g: FOTF, t: FloatArray, h: float, m: int, p: int, y: FloatArray, est: float
 ) -> tuple[FloatArray, float, str]:
@@ -584,7 +638,7 @@ def _response_data(
     p: int,
     trace_types: list[str] | None = None,
 ) -> control.TimeResponseData:
-    label = method if method in ("exact", "talbot") else f"gl, order={p}"
+    label = method if method in ("exact", "talbot", "cq") else f"gl, order={p}"
     titles = {
         "step": "Step response",
         "impulse": "Impulse response",
@@ -942,7 +996,7 @@ def forced_response(
     initial_state: ArrayLike | float | None = 0,
     *,
     method: str = "auto",
-    order: int = 1,
+    order: int | None = None,
 ) -> control.TimeResponseData:
     """Response of an FO model to sampled inputs.
 
@@ -958,14 +1012,20 @@ def forced_response(
         Caputo initial state of a FOSS, shape (n,); 0 means zero; None
         means the FOSS's own ``x0``. For an FOTF only 0/None is allowed.
     method : {"auto", "gl", "exact"}, default "auto"
-        ``"gl"`` (also what "auto" picks): Lubich quadrature of the
-        equation with the samples as a smooth input. ``"exact"``: the exact
-        response to the piecewise-linear interpolant of the samples (what
-        python-control's ``forced_response`` computes for integer orders),
-        via step and ramp Mittag-Leffler responses; free response by the
-        matrix Mittag-Leffler function.
-    order : int, default 1
-        Order p of the Lubich formula, 1 <= p <= 6 (gl only).
+        ``"gl"``: Lubich quadrature of the equation with the samples as a
+        smooth input. ``"exact"``: the exact response to the
+        piecewise-linear interpolant of the samples (what python-control's
+        ``forced_response`` computes for integer orders), via step and ramp
+        Mittag-Leffler responses; free response by the matrix
+        Mittag-Leffler function. ``"auto"``: "exact" where it is reliable
+        (a commensurate model without loop delays, lambda-degree <= 64) at
+        up to 2e6 Mittag-Leffler evaluations, else "gl".
+    order : int, optional
+        Order p of the Lubich formula, 1 <= p <= 6 (gl only); default 2
+        (A-stable: no spurious growth for poles next to the imaginary
+        axis). The default was 1, whose O(h) error was 0.17 on the book's
+        lightly damped 1/(0.8s^2.2 + 0.5s^0.9 + 1) driven by sin t at
+        h = 0.02 (order 2: 2.6e-3, exact: 1e-4).
 
     Returns
     -------
@@ -1012,8 +1072,14 @@ def forced_response(
     >>> round(float(r.outputs[-1]), 4)  # 1 - exp(-1)
     0.6321
     """
+    if is_implicit_model(sys):
+        return _implicit_forced(sys, timepts, inputs, initial_state, method, order)
     plant = _plant(sys)
-    p = check_int("order", order, ge=1, le=_MAX_ORDER)
+    p = (
+        _DEFAULT_GL_ORDER
+        if order is None
+        else check_int("order", order, ge=1, le=_MAX_ORDER)
+    )
     t, h = check_uniform_grid("timepts", timepts)
     n = t.shape[0]
     uu = as_float_array("inputs", inputs, ndim=None)
@@ -1031,6 +1097,8 @@ def forced_response(
         )
     x0 = _initial_state(plant, initial_state)
     meth = _choose(plant, method, "forced", n, True)
+    if method == "auto" and order is None and _forced_exact_affordable(plant, n):
+        meth = "exact"
     y = np.zeros((plant.noutputs, n))
     for i in range(plant.noutputs):
         for j in range(nu):

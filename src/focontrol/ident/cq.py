@@ -122,3 +122,60 @@ def cq_response_at(
         prev = cur
         n = 2 * n - 1
     return (best if np.isfinite(est) and best is not None else cur), float(est)
+
+
+def cq_forced_response(
+    G: Callable[[ComplexArray], ComplexArray],
+    t: FloatArray,
+    u: FloatArray,
+    *,
+    rtol: float,
+    max_n: int,
+) -> tuple[FloatArray, float]:
+    """Response of G to the piecewise-linear interpolant of the samples u on the uniform t.
+
+    u = u_0 (a step, through :func:`cq_step_response`) + (u - u_0), which
+    vanishes at t = 0 and is convolved with the weights of G; the grid is
+    refined by 2, 4, ... (u interpolated linearly, so the limit is the
+    response to that interpolant, as ``method="exact"`` of FOTF models) with
+    the same acceptance as :func:`cq_response_at`. Returns (y on t, estimated
+    relative error).
+    """
+    from ..special.convolution import causal_convolve
+
+    tt = np.asarray(t, dtype=float)
+    uu = np.asarray(u, dtype=float)
+    n = tt.size
+    top = float(tt[-1])
+    prev: FloatArray | None = None
+    best: FloatArray | None = None
+    last = np.inf
+    est = np.inf
+    cur = np.zeros(n)
+    k = 1
+    while (n - 1) * k + 1 <= max_n:
+        m = (n - 1) * k + 1
+        h = top / (m - 1)
+        tf = np.arange(m) * h
+        uf = np.interp(tf, tt, uu)
+        yf = uf[0] * cq_step_response(G, h, m)
+        yf = yf + causal_convolve(cq_weights(G, h, m), uf - uf[0], m)
+        cur = np.asarray(yf[::k], dtype=float)
+        if prev is not None:
+            size = float(np.max(np.abs(cur)))
+            diff = float(np.max(np.abs(cur - prev)))
+            est = diff / 3.0 / max(size, 1e-300)
+            asymptotic = diff == 0.0 or (np.isfinite(last) and last >= 2.5 * diff)
+            if asymptotic:
+                new_best = cur + (cur - prev) / 3.0
+                if best is not None:
+                    est = min(est, float(np.max(np.abs(new_best - best))) / max(size, 1e-300))
+                best = new_best
+                if est <= rtol:
+                    return best, est
+            else:
+                best = None
+            last = diff
+        prev = cur
+        k *= 2
+    return (best if best is not None and np.isfinite(est) else cur), float(est)

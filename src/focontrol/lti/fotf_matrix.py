@@ -960,7 +960,7 @@ class FOTFMatrix:
 
         return self._relabel(impulse_response(self, timepts, method=method, order=order))
 
-    def forced_response(self, timepts: Any, inputs: Any, *, order: int = 1) -> Any:
+    def forced_response(self, timepts: Any, inputs: Any, *, order: int | None = None) -> Any:
         """Response to the inputs u(t) (one row per input).
 
         Parameters
@@ -969,8 +969,10 @@ class FOTFMatrix:
             Uniform time grid.
         inputs : array_like
             Shape (m, len(timepts)) (or (len(timepts),) for one input).
-        order : int, default 1
-            Lubich order of the GL engine.
+        order : int, optional
+            Lubich order of the GL engine; by default the choice of
+            :func:`focontrol.forced_response` (exact where reliable, else
+            GL of order 2).
 
         Returns
         -------
