@@ -229,3 +229,19 @@ def test_norms_of_factor_tf_models() -> None:
     assert v == math.inf and math.isnan(w)
     with pytest.raises(ValueError, match="not decided"):
         foc.hinfnorm(binomial_factor(1.0, -0.5))
+
+
+def test_forced_response_of_an_irrational_closed_loop() -> None:
+    """sin 3t plus a step at t = 2 through feedback(10 LEAD plant): the convolution
+    quadrature of the FactorTF loop against the exact FOH response of the rational twin."""
+    plant = foc.fotf("2/(s(0.5s+1))")
+    t = np.linspace(0.0, 5.0, 1001)
+    u = np.sin(3.0 * t) + (t > 2.0)
+    r = foc.forced_response(foc.feedback(10.0 * LEAD * plant), t, u)
+    ref = foc.forced_response(foc.feedback(10.0 * LEAD_FOTF * plant), t, u, method="exact")
+    assert r.method == "cq"
+    np.testing.assert_allclose(r.outputs, ref.outputs, rtol=0, atol=2e-6)
+    with pytest.raises(ValueError, match="method must be 'auto'"):
+        foc.forced_response(foc.feedback(LEAD * plant), t, u, method="gl")
+    with pytest.raises(ValueError, match="inputs must have shape"):
+        foc.forced_response(foc.feedback(LEAD * plant), t, u[:-1])
