@@ -245,3 +245,14 @@ def test_forced_response_of_an_irrational_closed_loop() -> None:
         foc.forced_response(foc.feedback(LEAD * plant), t, u, method="gl")
     with pytest.raises(ValueError, match="inputs must have shape"):
         foc.forced_response(foc.feedback(LEAD * plant), t, u[:-1])
+
+
+def test_step_info_of_an_irrational_closed_loop() -> None:
+    plant = foc.fotf("2/(s(0.5s+1))")
+    got = foc.step_info(foc.feedback(10.0 * LEAD * plant), 3.0)
+    ref = foc.step_info(foc.feedback(10.0 * LEAD_FOTF * plant), np.linspace(0.0, 3.0, 1001))
+    assert got["SteadyStateValue"] == pytest.approx(1.0, abs=1e-12)
+    for key in ("Overshoot", "Peak", "PeakTime", "RiseTime", "SettlingTime"):
+        assert got[key] == pytest.approx(ref[key], rel=1e-4, abs=1e-5), key
+    with pytest.raises(ValueError, match="timepts is required"):
+        foc.step_info(foc.feedback(LEAD * plant))

@@ -23,6 +23,7 @@ import numpy as np
 from .._typing import ArrayLike
 from .._validation import as_float_array, check_real
 from ..lti import FOSS, FOTF
+from ..lti._coerce import is_implicit_model
 from ..lti.fotf_matrix import FOTFMatrix
 from .time_response import step_response
 
@@ -53,9 +54,11 @@ def step_info(
 
     Parameters
     ----------
-    sysdata : FOTF, FOSS, FOTFMatrix, str, control LTI system, TimeResponseData or array_like
+    sysdata : model (FOTF, FOSS, FOTFMatrix, str, control LTI, FactorTF, ImplicitTF) or data
         A model (simulated with :func:`focontrol.analysis.step_response`
-        and its defaults: accurate to about 1e-3 of the response), a step
+        and its defaults: accurate to about 1e-3 of the response; an
+        implicit model such as ``feedback(follc(...) * G)`` needs
+        ``timepts``, and its steady state is G(0)), a step
         response (focontrol's or python-control's), or samples y (shape
         (N,) or (p, m, N)) with their times in ``timepts``.
     timepts : array_like or float, optional
@@ -128,6 +131,9 @@ def step_info(
     ):
         resp = step_response(sysdata, timepts)
         gains = resp.dcgain
+    elif is_implicit_model(sysdata):  # FactorTF, ImplicitTF: timepts required
+        resp = step_response(sysdata, timepts)
+        gains = np.array([[_implicit_dcgain(sysdata)]])
     else:
         if timepts is None or np.ndim(timepts) == 0:
             raise ValueError("timepts must be the sample times when sysdata is an array of samples")
@@ -157,6 +163,19 @@ def step_info(
         [_one(t, y3[i, j], float(fin[i, j]), thr, (lo, hi)) for j in range(m)] for i in range(p)
     ]
     return out[0][0] if siso or (p == 1 and m == 1) else out
+
+
+def _implicit_dcgain(sys: Any) -> float:
+    """G(0) of an implicit model, read just above s = 0 when G(0) itself is 0/0 (a loop
+    closed around an integrator); NaN when it does not exist."""
+    from ._implicit_margins import _band
+
+    with np.errstate(all="ignore"):
+        v = complex(sys(0.0))
+        if not np.isfinite(v):
+            v = complex(sys(_band(sys)[0] * 1e-6))
+    real = np.isfinite(v) and abs(v.imag) <= 1e-6 * max(abs(v), 1e-300)
+    return float(v.real) if real else math.nan
 
 
 def _first(mask: Any) -> int | None:
