@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 
 import mpmath as mp
 import numpy as np
@@ -198,7 +199,9 @@ def test_huge_order_span_fails_with_a_clear_reason() -> None:
     from focontrol import NumericalError
 
     t = np.linspace(0.0, 1.0, 101)
-    r = foc.solve_linear_fode([1.0, 1.0], [1e5, 0.0], np.ones(101), t)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the failure is reported, no numpy RuntimeWarning
+        r = foc.solve_linear_fode([1.0, 1.0], [1e5, 0.0], np.ones(101), t)
     assert not r.success and "not representable in double precision" in r.message
     with pytest.raises(NumericalError, match=r"order span 100000 .* too large"):
         foc.step_response(foc.fotf("1/(s^1e5+1)"), t, method="gl")

@@ -206,10 +206,11 @@ def solve_linear_fode(
     col = np.zeros(n)
     col[0] = a[0]
     lhs_w: list[tuple[float, float, FloatArray]] = []
-    for ai, d in zip(a[1:], deltas, strict=True):
-        w = lubich_weights(-d, n, p)
-        col += ai * h**d * w
-        lhs_w.append((ai, d, w))
+    with np.errstate(over="ignore", invalid="ignore"):  # checked just below
+        for ai, d in zip(a[1:], deltas, strict=True):
+            w = lubich_weights(-d, n, p)
+            col += ai * h**d * w
+            lhs_w.append((ai, d, w))
     if not np.all(np.isfinite(col)) or col[0] == 0.0:
         worst = max(deltas, key=abs) if deltas else beta
         return FodeResult(
