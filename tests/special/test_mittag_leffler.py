@@ -200,6 +200,8 @@ def test_mittag_leffler_gamma_above_one_on_the_cut_rays(
         pytest.param(15.0, 0.01, 1, 1.0, 0.5, 3.0, id="6.3x-alpha1-below-axis"),
         pytest.param(4.0, 1e-6, 1, 0.75, 0.5, 2.5, id="3.9x-beyond-ray"),
         pytest.param(1.0, 0.01, 1, 0.25, 1.0, 3.0, id="2.4x-beyond-ray"),
+        # small alpha: (1 - z s^-alpha)^-gamma stays large far along the contour
+        pytest.param(1.9, 0.058, -1, 0.15, -0.5, 3.5, id="3.9x-small-alpha-tail"),
     ],
 )
 def test_mittag_leffler_gamma_above_one_next_to_the_cut_rays(

@@ -31,7 +31,11 @@ them). The contour is designed for the remaining singularities (the origin
 alone for alpha <= 1), and for every point with a root of phi <= 2 (either
 side of the cut) the trapezoidal step is halved until two successive sums
 agree (the error decays geometrically in 1/h, so the finer sum is far better
-than their difference).
+than their difference). Garrappa's truncation assumes F = O(1) on the far
+contour; for small alpha a root next to the cut keeps (1 - lam s^-alpha)^-gamma
+large there, so for gamma > 1 the integrand is sampled beyond the last node
+and the range extended (the refined way) where the estimated tail exceeds a
+tenth of the tolerance.
 
 Vectorization: the contour parameters depend on a point only through the
 quantities phi(s_j) = (Re s_j + |s_j|)/2 that bound its region. They are
@@ -74,6 +78,18 @@ _GUARD_RTOL = 1e-14
 _GUARD_ATOL = 1e-16
 #: the guarded sums run until e^(Re s) < eps e^(-_GUARD_TAIL): results far below 1
 _GUARD_TAIL = 12.0
+#: truncation check: the neglected tail, estimated from |integrand| beyond the last
+#: node, must stay below _TAIL_RTOL |sum| + _TAIL_ATOL (else the range grows by
+#: _TAIL_GROW, at most _TAIL_STEPS times); the plain sums of gamma > 1 whose tail
+#: exceeds _TAIL_SHARE of their tolerance tol (1 + |sum|) are redone the guarded way
+#: (small alpha: (1 - lam s^-alpha)^-gamma stays large far along the contour when a
+#: root lies next to the cut, beyond the range of Garrappa's truncation)
+_TAIL_RTOL = 1e-15
+_TAIL_ATOL = 1e-17
+_TAIL_SHARE = 0.1
+_TAIL_GROW = 1.25
+_TAIL_STEPS = 6
+_TAIL_PROBE = np.array([1.0, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0])
 
 
 @dataclass(frozen=True)
@@ -633,6 +649,28 @@ def _drop(
     return np.take_along_axis(sg, order, axis=1), np.take_along_axis(ph, order, axis=1)
 
 
+def _tail_estimate(
+    lam: ComplexArray, mu: float, umax: float, alpha: float, beta: float, gamma: float
+) -> FloatArray:
+    """Bound on the part of the contour integral beyond |u| = umax, per point.
+
+    |e^s F(s) s'(u)| / (2 pi) is sampled on both branches at a few u >= umax
+    (F may still grow there) and integrated against the Gaussian decay
+    e^(-mu u^2): tail ~ max |f| / (2 mu umax). Only magnitudes enter, so the
+    branch bookkeeping of non-integer gamma does not matter.
+    """
+    u = umax * np.concatenate([_TAIL_PROBE, -_TAIL_PROBE])
+    x = mu * (1.0 + 1j * u) ** 2
+    lx = np.log(x)
+    with np.errstate(all="ignore"):
+        w = 1.0 - lam[:, None] * np.exp(-alpha * lx)[None, :]
+        logf = (x.real - beta * lx.real + np.log(2.0 * mu * np.abs(1.0 + 1j * u)))[None, :]
+        logf = logf - gamma * np.log(np.abs(w))
+        f = np.exp(logf) / _TWO_PI
+    f = np.where(np.isnan(f), np.inf, f)
+    return np.asarray(f.max(axis=1) / (2.0 * mu * umax), dtype=np.float64)
+
+
 def _refined_sum(
     lam: ComplexArray,
     real: bool,
@@ -651,6 +689,12 @@ def _refined_sum(
     """
     nodes = math.ceil(math.sqrt(1.0 - (_LOG_EPS - _GUARD_TAIL) / mu) / h)
     out = _contour_sum(lam, real, mu, h, nodes, alpha, beta, gamma, branch)
+    for _step in range(_TAIL_STEPS):
+        tail = _tail_estimate(lam, mu, h * nodes, alpha, beta, gamma)
+        if np.all(tail <= _TAIL_RTOL * np.abs(out) + _TAIL_ATOL):
+            break
+        nodes = math.ceil(nodes * _TAIL_GROW)
+        out = _contour_sum(lam, real, mu, h, nodes, alpha, beta, gamma, branch)
     diff = np.full(lam.shape, np.inf)
     todo = np.arange(lam.size)
     for _level in range(_GUARD_LEVELS):
@@ -741,12 +785,21 @@ def opc_eval(
         branch = (sing[pts], phis[pts], ext[pts]) if needs_branch else None
         real_g = real and not needs_branch
         if uniq[g, 4]:
-            val, diff = _refined_sum(lam[pts], real_g, mu, h, alpha, beta, gamma, branch)
-            out[pts] = val
-            with np.errstate(divide="ignore"):
-                achieved[pts] = np.maximum(lt, np.log(diff / (1.0 + np.abs(val))))
+            refine = np.ones(pts.size, dtype=bool)
         else:
-            out[pts] = _contour_sum(lam[pts], real_g, mu, h, nn, alpha, beta, gamma, branch)
+            plain = _contour_sum(lam[pts], real_g, mu, h, nn, alpha, beta, gamma, branch)
+            out[pts] = plain
+            refine = np.zeros(pts.size, dtype=bool)
+            if gamma > 1.0:
+                tail = _tail_estimate(lam[pts], mu, h * nn, alpha, beta, gamma)
+                refine = tail > _TAIL_SHARE * math.exp(lt) * (1.0 + np.abs(plain))
+        if refine.any():
+            sel = pts[refine]
+            br = None if branch is None else (sing[sel], phis[sel], ext[sel])
+            val, diff = _refined_sum(lam[sel], real_g, mu, h, alpha, beta, gamma, br)
+            out[sel] = val
+            with np.errstate(divide="ignore"):
+                achieved[sel] = np.maximum(lt, np.log(diff / (1.0 + np.abs(val))))
     # contributions of the exterior singularities
     if jn and ext.any():
         if m_int:

@@ -254,10 +254,15 @@ def mittag_leffler(
     |s_j|) / 2``, and the region to its left shrinks to nothing as s_j
     approaches the cut. Roots with ``phi_j <= 0.5`` are then kept inside the
     contour (no residue; on the parabola they lie beside the cut, where
-    e^s damps them), the contour is designed for the origin alone, and
+    e^s damps them) wherever it can pass well to their right, the contour
+    is designed for the other singularities (the origin alone for
+    alpha <= 1), and
     wherever a root has ``phi_j <= 2`` the trapezoidal step is halved until
-    two successive sums agree to 1e-14 relative (1-4 times the plain
-    number of nodes).
+    two successive sums agree to 1e-14 relative (3-7 times the plain
+    number of nodes); there, and wherever for gamma > 1 the integrand
+    sampled beyond the last node shows a tail above a tenth of the
+    tolerance (small alpha), the truncation range is extended until it
+    does not.
 
     Tested accuracy against mpmath at 40 digits, ``|error| <= 1e-13 |E| +
     1e-15``, for alpha in [0.1, 2.5], beta in {alpha, 0.5, 1, 2}, gamma in
