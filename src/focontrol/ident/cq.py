@@ -61,6 +61,48 @@ def cq_step_response(
     return np.asarray(causal_convolve(w, ramp, n), dtype=float)
 
 
+def _refined(
+    values: Callable[[int], FloatArray], n: int, max_n: int, rtol: float, scale: float
+) -> tuple[FloatArray, float]:
+    """Richardson refinement of an O(h^2) quadrature: ``values(n)`` on n = n0, 2 n0 - 1, ...
+
+    Accepted when the estimate |y_h - y_(h/2)|/3 (or, after two
+    extrapolations in a row, their difference) is at most ``rtol`` times the
+    scale (the largest value, or ``scale`` if larger) *and* the differences
+    shrink at least 2.5x per halving, so that an under-resolved grid whose
+    numerical damping has flattened an oscillation is not taken for a
+    converged one. Returns (values extrapolated once, y_(h/2) + (y_(h/2) -
+    y_h)/3, in the asymptotic regime, else the finest ones; the relative
+    error estimate, inf when the asymptotic regime was not reached).
+    """
+    prev: FloatArray | None = None
+    best: FloatArray | None = None
+    last = np.inf
+    est = np.inf
+    cur = values(n)
+    while True:
+        if prev is not None:
+            ok = np.isfinite(cur) & np.isfinite(prev)
+            size = max(float(np.max(np.abs(cur[ok]))) if np.any(ok) else 0.0, scale)
+            diff = float(np.max(np.abs(cur - prev))) if np.all(ok) else np.inf
+            est = diff / 3.0 / max(size, 1e-300)
+            if diff == 0.0 or (np.isfinite(last) and last >= 2.5 * diff):
+                new_best = cur + (cur - prev) / 3.0  # the h^2 term removed
+                if best is not None:
+                    est = min(est, float(np.max(np.abs(new_best - best))) / max(size, 1e-300))
+                best = new_best
+                if est <= rtol:
+                    return best, est
+            else:
+                best = None
+            last = diff
+        n = 2 * n - 1
+        if n > max_n:
+            break
+        prev, cur = cur, values(n)
+    return (best if best is not None and np.isfinite(est) else cur), float(est)
+
+
 def cq_response_at(
     G: Callable[[ComplexArray], ComplexArray],
     t: FloatArray,
@@ -76,18 +118,10 @@ def cq_response_at(
     The quadrature runs on uniform grids over [0, max t], from a step of
     min(max t/1000, min t/25, h_max) (the first time the caller could not
     resolve is a lower bound of the period of the fastest oscillation there;
-    ``h_max`` the caller's bound from a known resonance),
-    halved until the Richardson estimate |y_h - y_(h/2)|/3 at t (linear
-    interpolation between the nodes, O(h^2) as the quadrature) is at most
-    ``rtol`` times the response's scale (its largest value at t, or
-    ``scale`` if larger) *and* the differences shrink at least 2.5x per
-    halving, so that an under-resolved grid whose numerical damping has
-    flattened an oscillation is not taken for a converged one. At most
-    ``max_n`` samples. Returns (y at t, Richardson-extrapolated once in the
-    asymptotic regime; the estimated error relative to the scale: the
-    smaller of that of the finest unextrapolated values and the difference
-    of the last two extrapolations; inf when the asymptotic regime was not
-    reached).
+    ``h_max`` the caller's bound from a known resonance), halved as
+    :func:`_refined` says, the values at t by linear interpolation between
+    the nodes (O(h^2), as the quadrature). ``scale`` is a lower bound of the
+    response's scale. Returns (y at t, estimated relative error).
     """
     tt = np.asarray(t, dtype=float)
     top = float(np.max(tt))
@@ -95,33 +129,13 @@ def cq_response_at(
     n = max(1001, int(np.ceil(25.0 * top / float(np.min(tt)))) + 1)
     if np.isfinite(h_max) and h_max > 0:
         n = max(n, int(np.ceil(top / h_max)) + 1)
-    prev: FloatArray | None = None
-    best: FloatArray | None = None
-    last = np.inf
-    est = np.inf
-    cur = np.full(tt.shape, np.nan)
-    while n <= max_n:
-        h = top / (n - 1)
-        cur = np.interp(tt, np.arange(n) * h, cq_step_response(K, h, n))
-        if prev is not None:
-            ok = np.isfinite(cur) & np.isfinite(prev)
-            size = max(float(np.max(np.abs(cur[ok]))) if np.any(ok) else 0.0, scale)
-            diff = float(np.max(np.abs(cur - prev))) if np.all(ok) else np.inf
-            est = diff / 3.0 / max(size, 1e-300)
-            asymptotic = diff == 0.0 or (np.isfinite(last) and last >= 2.5 * diff)
-            if asymptotic:
-                new_best = cur + (cur - prev) / 3.0  # Richardson: the h^2 term removed
-                if best is not None:  # two extrapolations in a row: their difference
-                    est = min(est, float(np.max(np.abs(new_best - best))) / max(size, 1e-300))
-                best = new_best
-                if est <= rtol:
-                    return best, est
-            else:
-                best = None
-            last = diff
-        prev = cur
-        n = 2 * n - 1
-    return (best if np.isfinite(est) and best is not None else cur), float(est)
+    n = min(n, max_n)  # beyond: one try on the finest grid, estimate inf
+
+    def values(m: int) -> FloatArray:
+        h = top / (m - 1)
+        return np.asarray(np.interp(tt, np.arange(m) * h, cq_step_response(K, h, m)))
+
+    return _refined(values, n, max_n, rtol, scale)
 
 
 def cq_forced_response(
@@ -137,45 +151,21 @@ def cq_forced_response(
     u = u_0 (a step, through :func:`cq_step_response`) + (u - u_0), which
     vanishes at t = 0 and is convolved with the weights of G; the grid is
     refined by 2, 4, ... (u interpolated linearly, so the limit is the
-    response to that interpolant, as ``method="exact"`` of FOTF models) with
-    the same acceptance as :func:`cq_response_at`. Returns (y on t, estimated
-    relative error).
+    response to that interpolant, as ``method="exact"`` of FOTF models) as
+    :func:`_refined` says. Returns (y on t, estimated relative error).
     """
     from ..special.convolution import causal_convolve
 
     tt = np.asarray(t, dtype=float)
     uu = np.asarray(u, dtype=float)
-    n = tt.size
     top = float(tt[-1])
-    prev: FloatArray | None = None
-    best: FloatArray | None = None
-    last = np.inf
-    est = np.inf
-    cur = np.zeros(n)
-    k = 1
-    while (n - 1) * k + 1 <= max_n:
-        m = (n - 1) * k + 1
+
+    def values(m: int) -> FloatArray:
+        k = (m - 1) // (tt.size - 1)
         h = top / (m - 1)
-        tf = np.arange(m) * h
-        uf = np.interp(tf, tt, uu)
+        uf = np.interp(np.arange(m) * h, tt, uu)
         yf = uf[0] * cq_step_response(G, h, m)
         yf = yf + causal_convolve(cq_weights(G, h, m), uf - uf[0], m)
-        cur = np.asarray(yf[::k], dtype=float)
-        if prev is not None:
-            size = float(np.max(np.abs(cur)))
-            diff = float(np.max(np.abs(cur - prev)))
-            est = diff / 3.0 / max(size, 1e-300)
-            asymptotic = diff == 0.0 or (np.isfinite(last) and last >= 2.5 * diff)
-            if asymptotic:
-                new_best = cur + (cur - prev) / 3.0
-                if best is not None:
-                    est = min(est, float(np.max(np.abs(new_best - best))) / max(size, 1e-300))
-                best = new_best
-                if est <= rtol:
-                    return best, est
-            else:
-                best = None
-            last = diff
-        prev = cur
-        k *= 2
-    return (best if best is not None and np.isfinite(est) else cur), float(est)
+        return np.asarray(yf[::k], dtype=float)
+
+    return _refined(values, tt.size, max_n, rtol, 0.0)
