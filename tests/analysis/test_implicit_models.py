@@ -256,3 +256,10 @@ def test_step_info_of_an_irrational_closed_loop() -> None:
         assert got[key] == pytest.approx(ref[key], rel=1e-4, abs=1e-5), key
     with pytest.raises(ValueError, match="timepts is required"):
         foc.step_info(foc.feedback(LEAD * plant))
+
+
+def test_functions_that_need_an_fotf_say_so_for_irrational_models() -> None:
+    L = foc.follc(1.0, 0.5, 0.1, 0.8) * G
+    for fn in (foc.root_locus, foc.approximate):
+        with pytest.raises(TypeError, match="irrational model FactorTF: this function needs"):
+            fn(L)

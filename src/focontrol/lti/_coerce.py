@@ -120,6 +120,14 @@ def as_model(sys: Any, name: str = "sys") -> FOTF | FOSS:
     o = FOTF._coerce(sys)  # an FPoly
     if o is not None:
         return o
+    if is_implicit_model(sys):
+        raise TypeError(
+            f"{name} must be {MODEL_KINDS}, got the irrational model {type(sys).__name__}: "
+            "this function needs a ratio of pseudo-polynomials (feedback, stability, "
+            "margin, stability_margins, hinfnorm, h2norm, the frequency and time responses "
+            "and step_info take it; an ImplicitTF can be fitted by an FOTF with .fit or "
+            "approximated with .approximate)"
+        )
     raise TypeError(f"{name} must be {MODEL_KINDS}, got {type(sys).__name__}")
 
 
