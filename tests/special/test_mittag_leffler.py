@@ -225,6 +225,16 @@ def test_mittag_leffler_next_to_the_cut_vectorised() -> None:
         _check(zi, complex(gi), ml_ref(complex(zi), 0.75, 0.5, 3.0), "E^3_0.75,0.5")
 
 
+def test_mittag_leffler_branch_arc_far_right_is_finite() -> None:
+    """Non-integer gamma, Re s_j ~ 480: the moved-cut integral overflowed next to the
+    branch point and the result was a silent NaN (the value is ~5e218)."""
+    z, alpha, beta, gamma = 12.0 - 1.0j, 0.4, 1.0, 2.5
+    ref = complex(ref_series(z, alpha, beta, gamma))
+    got = complex(mittag_leffler(z, alpha, beta, gamma))
+    cond = abs(z) ** (1.0 / alpha) * 2.3e-16  # phase of e^(s_j)
+    assert abs(got - ref) <= (RTOL + 4 * cond) * abs(ref), (got, ref)
+
+
 def test_mittag_leffler_recurrence_in_beta() -> None:
     """E_{a,b}(z) = 1/Gamma(b) + z E_{a,a+b}(z) (series identity), dense in z."""
     z = np.linspace(-40, 8, 241)

@@ -343,6 +343,8 @@ def _branch_count(
 
 
 # exp-sinh nodes on (0, inf): tau = exp(pi/2 sinh t), t in [-6.5, 3.6]
+#: arcs of branch points with Re s_j above this carry e^(s_j) outside the sum
+_ARC_SHIFT = 100.0
 _DE_BASE_STEP = 1.0 / 32.0
 
 
@@ -408,9 +410,18 @@ def _arc_integral(
         others = ext.copy()
         others[:, j] = False
         cnt = _branch_count(x, sing, phis, others)
-        val = np.exp(x - beta * lx - gamma * np.log(w) + 2j * math.pi * gamma * cnt)
+        # far right (Re s_j > _ARC_SHIFT) e^(s_j) is taken out of the sum, which would
+        # overflow next to the branch point although the integral is finite
+        big = (sj.real > _ARC_SHIFT)[:, None]
+        val = np.exp(
+            np.where(big, delta, x) - beta * lx - gamma * np.log(w) + 2j * math.pi * gamma * cnt
+        )
         val = np.where(np.isfinite(val), val, 0.0)
         out = ((val * dx) @ de_w) * scale
+        esj = np.exp(sj)
+        out = np.where(
+            big[:, 0], np.where(np.isfinite(esj), out * esj, np.exp(np.log(out) + sj)), out
+        )
     del lam
     return np.asarray(out, dtype=np.complex128)
 
