@@ -126,22 +126,30 @@ def _derivative(L: Any) -> Any:
     return central
 
 
-def _minima(L: Any, w: FloatArray, H: ComplexArray) -> FloatArray:
-    """Local minima of |1 + L(j w)|: roots of d|1 + L|^2/d w bracketed around grid minima."""
-    d = np.abs(1.0 + H)
+def _extrema(L: Any, w: FloatArray, H: ComplexArray, offset: float, maximum: bool) -> FloatArray:
+    """Local minima (or maxima) of |offset + L(j w)| on the grid w (H = L(j w)).
+
+    Each grid extremum is refined by the root of d|offset + L|^2/dw on
+    [w_(i-1), w_(i+1)] (all brackets at once); one whose bracket shows no
+    sign change (rounding at a flat extremum) keeps its node.
+    """
+    d = np.abs(offset + H)
     ok = np.isfinite(d)
-    mi = np.flatnonzero((d[1:-1] <= d[:-2]) & (d[1:-1] < d[2:]) & ok[1:-1]) + 1
+    if maximum:
+        sel = (d[1:-1] >= d[:-2]) & (d[1:-1] > d[2:])
+    else:
+        sel = (d[1:-1] <= d[:-2]) & (d[1:-1] < d[2:])
+    mi = np.flatnonzero(sel & ok[1:-1]) + 1
     if mi.size == 0:
         return np.zeros(0)
     dL = _derivative(L)
 
     def slope(x: FloatArray) -> FloatArray:
-        return np.asarray((np.conj(1.0 + _eval(L, x)) * dL(x)).real, dtype=float)
+        return np.asarray((np.conj(offset + _eval(L, x)) * dL(x)).real, dtype=float)
 
-    # bracket [w_(i-1), w_(i+1)] around each grid minimum, as two-point grids
+    # bracket [w_(i-1), w_(i+1)] around each grid extremum, as two-point grids
     lo_hi = np.column_stack([w[mi - 1], w[mi + 1]]).ravel()
     found = _roots(slope, lo_hi, np.arange(0, lo_hi.size, 2))
-    # a minimum whose bracket shows no sign change (rounding at a flat bottom) keeps the node
     near = np.searchsorted(found, w[mi])
     have = np.zeros(mi.size, dtype=bool)
     for j, (i, k) in enumerate(zip(mi, near, strict=True)):
@@ -149,6 +157,11 @@ def _minima(L: Any, w: FloatArray, H: ComplexArray) -> FloatArray:
             if 0 <= kk < found.size and w[i - 1] <= found[kk] <= w[i + 1]:
                 have[j] = True
     return np.unique(np.concatenate([found, w[mi][~have]]))
+
+
+def _minima(L: Any, w: FloatArray, H: ComplexArray) -> FloatArray:
+    """Local minima of |1 + L(j w)| (the stability-margin candidates)."""
+    return _extrema(L, w, H, 1.0, False)
 
 
 def _phase_crossings(L: Any, w: FloatArray, H: ComplexArray) -> FloatArray:

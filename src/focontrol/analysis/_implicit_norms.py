@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from .._typing import FloatArray
-from ._implicit_margins import _band, _derivative, _eval, _grid, _roots
+from ._implicit_margins import _band, _eval, _extrema, _grid
 
 __all__: list[str] = []
 
@@ -50,15 +50,8 @@ def implicit_hinfnorm(sys: Any) -> tuple[float, float]:
     if not _checked_stable(sys, "H-infinity"):
         return math.inf, math.nan
     lo, hi, _tau = _band(sys)
-    w, _H = _grid(sys, lo, hi, 0.0)
-    dG = _derivative(sys)
-
-    def slope(x: FloatArray) -> FloatArray:
-        return np.asarray(np.real(np.conj(_eval(sys, x)) * dG(x)), dtype=float)
-
-    sl = slope(w)
-    idx = np.flatnonzero((sl[:-1] > 0) & (sl[1:] < 0))
-    wp = np.concatenate([_roots(slope, w, idx), w[[0, -1]]])
+    w, H = _grid(sys, lo, hi, 0.0)
+    wp = np.concatenate([_extrema(sys, w, H, 0.0, True), w[[0, -1]]])
     vp = np.abs(_eval(sys, wp))
     g0 = abs(complex(_eval(sys, np.array([0.0]))[0]))
     if not math.isfinite(g0):  # 0/0 or inf/inf at s = 0 (a closed loop around an integrator)
