@@ -263,3 +263,20 @@ def test_functions_that_need_an_fotf_say_so_for_irrational_models() -> None:
     for fn in (foc.root_locus, foc.approximate):
         with pytest.raises(TypeError, match="irrational model FactorTF: this function needs"):
             fn(L)
+
+
+def test_factor_tf_approximate_recovers_a_rational_factor() -> None:
+    """2 (0.5 s + 1)/(0.05 s + 1) = (20 s + 40)/(s + 20) from the exact response."""
+    tf = FactorTF(2.0, ((0.5, 1.0, 0.05, 1.0, 1.0),)).approximate(np.logspace(-2, 3, 200), 1, 1)
+    num, den = tf.num[0][0], tf.den[0][0]
+    np.testing.assert_allclose(num / den[0], [20.0, 40.0], rtol=1e-9)
+    np.testing.assert_allclose(den / den[0], [1.0, 20.0], rtol=1e-9)
+    C = foc.follc(2.0, 0.5, 0.1, 0.8)  # irrational: a 4th-order fit on a band, to ~1e-5
+    w = np.logspace(-1, 2, 200)
+    fit = C.approximate(w, 4, 4)
+    import control
+
+    rel = np.abs(np.asarray(control.evalfr(fit, 1j * w[100])) / C(1j * w[100]) - 1.0)
+    assert rel < 1e-4
+    with pytest.raises(ValueError):
+        C.approximate(np.array([-1.0, 1.0]), 1, 1)

@@ -96,9 +96,8 @@ class FactorTF:
     closed loops (:meth:`feedback`, :func:`focontrol.feedback`) and products
     with an :class:`focontrol.ident.ImplicitTF` are not of this form and give
     an ImplicitTF (exact evaluation, time responses by numerical Laplace
-    inversion). ``FactorTF.approximate`` is left to
-    the integer-order fitting of :mod:`focontrol.approx` on the frequency
-    response.
+    inversion). :meth:`approximate` fits an integer-order model to the
+    exact frequency response.
 
     References
     ----------
@@ -288,6 +287,34 @@ class FactorTF:
         from ..ident import ImplicitTF
 
         return ImplicitTF(self, ImplicitTF._text(self))
+
+    def approximate(self, omega: ArrayLike, nb: int, na: int) -> Any:
+        """Integer-order rational fit of the exact response on the band ``omega``.
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies in rad/s, > 0 (the band of the approximation).
+        nb, na : int
+            Numerator and denominator degrees in s.
+
+        Returns
+        -------
+        control.TransferFunction
+            Levy + Sanathanan-Koerner fit with relative weights 1/|H|^2
+            (:meth:`focontrol.ident.ImplicitTF.approximate`).
+
+        Raises
+        ------
+        ValueError
+            If omega is not positive, the degrees are out of range, or H is
+            not finite and non-zero on omega.
+
+        References
+        ----------
+        Book §12.3 (``invfreqs``-type fits of FO responses); Book §8.1.
+        """
+        return self._implicit().approximate(omega, nb, na)
 
     def __add__(self, other: object) -> Any:
         return self._implicit() + other

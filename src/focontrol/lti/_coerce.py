@@ -125,8 +125,8 @@ def as_model(sys: Any, name: str = "sys") -> FOTF | FOSS:
             f"{name} must be {MODEL_KINDS}, got the irrational model {type(sys).__name__}: "
             "this function needs a ratio of pseudo-polynomials (feedback, stability, "
             "margin, stability_margins, hinfnorm, h2norm, the frequency and time responses "
-            "and step_info take it; an ImplicitTF can be fitted by an FOTF with .fit or "
-            "approximated with .approximate)"
+            "and step_info take it; .approximate(omega, nb, na) fits an integer-order model "
+            "to it, and ImplicitTF.fit an FOTF)"
         )
     raise TypeError(f"{name} must be {MODEL_KINDS}, got {type(sys).__name__}")
 
