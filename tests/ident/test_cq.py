@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import focontrol as foc
-from focontrol.ident.cq import cq_response_at, cq_step_response, cq_weights
+from focontrol.ident._cq import cq_response_at, cq_step_response, cq_weights
 
 from .._eoc import observed_order
 

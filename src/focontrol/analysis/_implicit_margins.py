@@ -54,6 +54,19 @@ def _band(L: Any) -> tuple[float, float, float]:
     return 1e-6, 1e6, 0.0
 
 
+def dc_value(L: Any) -> complex:
+    """L(0), read at j 1e-6 w_lo (the bottom of the band) when L(0) itself is 0/0 or
+    inf/inf (a loop closed around an integrator); may be inf (an open integrator)."""
+    with np.errstate(all="ignore"):
+        v = complex(L(0.0))
+    if not np.isfinite(v):
+        w = _band(L)[0] * 1e-6
+        v2 = complex(_eval(L, np.array([w]))[0])
+        if np.isfinite(v2) or not (np.isinf(v.real) or np.isinf(v.imag)):
+            v = v2
+    return v
+
+
 def _eval(L: Any, w: FloatArray) -> ComplexArray:
     with np.errstate(all="ignore"):
         return np.asarray(L(1j * w), dtype=complex)

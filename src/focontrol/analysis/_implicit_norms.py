@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from .._typing import FloatArray
-from ._implicit_margins import _band, _eval, _extrema, _grid
+from ._implicit_margins import _band, _eval, _extrema, _grid, dc_value
 
 __all__: list[str] = []
 
@@ -53,9 +53,7 @@ def implicit_hinfnorm(sys: Any) -> tuple[float, float]:
     w, H = _grid(sys, lo, hi, 0.0)
     wp = np.concatenate([_extrema(sys, w, H, 0.0, True), w[[0, -1]]])
     vp = np.abs(_eval(sys, wp))
-    g0 = abs(complex(_eval(sys, np.array([0.0]))[0]))
-    if not math.isfinite(g0):  # 0/0 or inf/inf at s = 0 (a closed loop around an integrator)
-        g0 = abs(complex(_eval(sys, np.array([lo * 1e-6]))[0]))
+    g0 = abs(dc_value(sys))
     r, top = _power_at_top(sys, hi)
     if r < -0.05:  # growing at high frequency: improper
         return math.inf, math.inf

@@ -166,14 +166,10 @@ def step_info(
 
 
 def _implicit_dcgain(sys: Any) -> float:
-    """G(0) of an implicit model, read just above s = 0 when G(0) itself is 0/0 (a loop
-    closed around an integrator); NaN when it does not exist."""
-    from ._implicit_margins import _band
+    """The steady state G(0) of an implicit model, NaN when it is not a finite real."""
+    from ._implicit_margins import dc_value
 
-    with np.errstate(all="ignore"):
-        v = complex(sys(0.0))
-        if not np.isfinite(v):
-            v = complex(sys(_band(sys)[0] * 1e-6))
+    v = dc_value(sys)
     real = np.isfinite(v) and abs(v.imag) <= 1e-6 * max(abs(v), 1e-300)
     return float(v.real) if real else math.nan
 

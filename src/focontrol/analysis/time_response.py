@@ -553,7 +553,7 @@ def _implicit_forced(
     sys: Any, timepts: Any, inputs: Any, initial_state: Any, method: str, order: int | None
 ) -> control.TimeResponseData:
     """Forced response of an implicit model by the convolution quadrature (refined)."""
-    from ..ident.cq import cq_forced_response
+    from ..ident._cq import cq_forced_response
     from .frequency import _model_name
 
     if method != "auto":

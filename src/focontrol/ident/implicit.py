@@ -10,7 +10,7 @@ scalars (``* / + -``), plotted (``to_frd`` for python-control's plots,
 (:meth:`ImplicitTF.fit`, :func:`focontrol.ident.fit_fotf_frequency`), and
 has step and impulse responses by numerical Laplace inversion (fixed
 Talbot contour, :mod:`focontrol.ident.talbot`, and Lubich's convolution
-quadrature, :mod:`focontrol.ident.cq`, where poles lie outside the
+quadrature, :mod:`focontrol.ident._cq`, where poles lie outside the
 contour).
 """
 
@@ -28,7 +28,7 @@ from .._typing import ArrayLike, ComplexArray, FloatArray
 from .._validation import as_float_array, check_int, check_real
 from ..lti import FOTF
 from ..lti._coerce import is_implicit_model
-from . import cq, talbot
+from . import _cq, talbot
 from ._result import IdentResult
 
 __all__ = [
@@ -448,7 +448,7 @@ class ImplicitTF:
         if np.any(bad):
             # singularities outside the contour at these times (lightly damped poles):
             # the A-stable convolution quadrature, refined until it agrees with itself
-            ycq, est = cq.cq_response_at(
+            ycq, est = _cq.cq_response_at(
                 f,
                 tt[pos][bad],
                 kind,

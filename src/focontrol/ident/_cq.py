@@ -28,7 +28,7 @@ import numpy as np
 
 from .._typing import ComplexArray, FloatArray
 
-__all__ = ["cq_step_response"]
+__all__: list[str] = []
 
 _EPS = float(np.finfo(float).eps)
 
