@@ -178,8 +178,8 @@ def test_margins_of_a_delayed_factor_tf_loop_list_the_same_crossovers() -> None:
 
 
 def test_margins_of_the_fo_lead_lag_loop_match_the_design_measurement() -> None:
-    """foc.margin(follc(...) * G) against the design module's own re-measurement
-    (phase from the exact continuous phase, a different search)."""
+    """foc.margin(follc(...) * G) and the design module's re-measurement (which now
+    shares its crossings) report the same margins and frequencies."""
     from focontrol.design._factor_loop import measure_factor_loop
 
     L = foc.follc(2.0, 0.5, 0.1, 0.8) * G
@@ -280,3 +280,11 @@ def test_factor_tf_approximate_recovers_a_rational_factor() -> None:
     assert rel < 1e-4
     with pytest.raises(ValueError):
         C.approximate(np.array([-1.0, 1.0]), 1, 1)
+
+
+def test_a_gain_crossover_exactly_on_a_grid_node_is_found() -> None:
+    """1/s as a FactorTF: |L(j 1)| = 1 at the grid node w = 1 (log|L| = 0 there gave
+    no sign change and the crossover was lost: pm inf instead of 90)."""
+    integ = FactorTF(1.0, ((0.0, 1.0, 1.0, 0.0, 1.0),))
+    gm, pm, _wcg, wcp = foc.margin(integ)
+    assert gm == math.inf and pm == pytest.approx(90.0, rel=1e-14) and wcp == 1.0

@@ -106,7 +106,7 @@ def _roots(f: Any, w: FloatArray, idx: Any) -> FloatArray:
     with np.errstate(all="ignore"):
         fa, fb = f(a), f(b)
     good = np.isfinite(fa) & np.isfinite(fb) & (np.sign(fa) * np.sign(fb) < 0)
-    out = [a[fa == 0.0]]
+    out = [a[fa == 0.0], b[fb == 0.0]]  # a crossing exactly at a node
     if np.any(good):
         with np.errstate(all="ignore"):
             out.append(_bracket_solve(f, a[good], b[good]))

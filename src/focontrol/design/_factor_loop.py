@@ -4,8 +4,8 @@ The lead-lag and auto-tuned controllers of Book Chapters 8-9 are real
 powers of binomials, so the FOTF tools (which work on pseudo-polynomials)
 do not apply to the loop. The same quantities as
 :func:`focontrol.design._specs.measure_loop` are measured here on the exact
-response: gain and phase crossovers by bracketing on a dense logarithmic
-grid and Brent root finding on the exact (continuous) phase and gain,
+response: gain and phase crossovers by the irrational-loop search of
+:func:`focontrol.stability_margins` (refined band grid, bracketed roots),
 margins from them, the flatness d arg L / d ln omega from the exact
 logarithmic derivative, Ms and Mt by the band-maximum search of ``_specs``,
 and closed-loop stability by the Nyquist criterion (argument principle on
@@ -16,10 +16,8 @@ right-half-plane poles counted by :func:`focontrol.analysis.stability`).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 
 import numpy as np
-import scipy.optimize as sopt
 
 from .._errors import NumericalError
 from .._typing import FloatArray
@@ -62,42 +60,22 @@ def _grid(L: FactorTF, wref: float, lo: float = 1e-6, hi: float = 1e6) -> FloatA
     return np.asarray(w, dtype=float)
 
 
-def _root(f: Callable[[float], float], a: float, b: float) -> float:
-    """Brent root on [a, b]; the better end point when rounding hides the sign change."""
-    fa, fb = f(a), f(b)
-    if fa == 0.0 or fb == 0.0 or fa * fb > 0:
-        return a if abs(fa) <= abs(fb) else b
-    return float(sopt.brentq(f, a, b, xtol=1e-14 * a, rtol=1e-15))
-
-
 def crossovers(L: FactorTF, wref: float) -> tuple[FloatArray, FloatArray]:
-    """(gain crossovers, phase crossovers) in rad/s, ascending."""
-    w = _grid(L, wref)
-    H = L(1j * w)
-    with np.errstate(divide="ignore"):
-        lg = np.log(np.abs(H))
-    ph = loop_phase(L, w)
+    """(gain crossovers, phase crossovers) in rad/s, ascending.
 
-    def lgf(x: float) -> float:
-        return float(np.log(abs(complex(L(1j * x)))))
+    The crossings of :func:`focontrol.stability_margins` for irrational loops
+    (refined band grid around the break frequencies, every crossing refined
+    to ~1e-14); phase crossovers where |L| < 1e-4 and the one at omega = 0
+    are left out (``wref`` is kept for the callers, the band comes from L).
+    """
+    from ..analysis._implicit_margins import implicit_crossings
 
-    wg = []
-    pos = lg > 0
-    for i in np.flatnonzero(pos[:-1] != pos[1:]):
-        wg.append(_root(lgf, float(w[i]), float(w[i + 1])))
-    q = (ph + math.pi) / (2 * math.pi)
-    fq = np.floor(q)
-    wp = []
-    for i in np.flatnonzero(fq[:-1] != fq[1:]):
-        if max(lg[i], lg[i + 1]) < math.log(1e-4):
-            continue
-        level = max(fq[i], fq[i + 1])
-
-        def pf(x: float, lv: float = float(level)) -> float:
-            return float(loop_phase(L, np.array([x]))[0] + math.pi - 2 * math.pi * lv)
-
-        wp.append(_root(pf, float(w[i]), float(w[i + 1])))
-    return np.asarray(wg, dtype=float), np.asarray(wp, dtype=float)
+    del wref
+    w180, wc, _ = implicit_crossings(L, 0.0)
+    w180 = w180[w180 > 0.0]
+    if w180.size:
+        w180 = w180[np.abs(np.asarray(L(1j * w180), dtype=complex)) >= 1e-4]
+    return wc, w180
 
 
 def nyquist_unstable(L: FactorTF, wref: float) -> float:
